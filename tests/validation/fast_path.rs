@@ -85,8 +85,16 @@ fn fast_path_equals_reference_with_several_wheels() {
         sprung(2.5),
         {"type": "moving_force", "offset": 3.1, "load": 5.0e4}
     ]);
-    let m = report_model(&[("train.speed", json!(60.0)), ("train.vehicles", vehicles)], 600);
-    assert_paths_agree(&m, "four vehicles");
+    // Several wheels default to HHT-α with ρ∞ = 0.9; average acceleration (1) and strong
+    // dissipation (0.6) are held to the same agreement.
+    for rho in [None, Some(1.0), Some(0.6)] {
+        let mut o = vec![("train.speed", json!(60.0)), ("train.vehicles", vehicles.clone())];
+        if let Some(r) = rho {
+            o.push(("solver.spectral_radius", json!(r)));
+        }
+        let m = report_model(&o, 600);
+        assert_paths_agree(&m, &format!("four vehicles, spectral radius {rho:?}"));
+    }
 }
 
 /// Two full cars (10 DOF each, four wheelsets coupled through bogies and the body), entering

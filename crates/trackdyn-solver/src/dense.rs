@@ -3,12 +3,19 @@
 //! tested against; for systems this small the hand-written loop avoids faer's per-call
 //! workspace set-up, which would dominate a time step.
 
-/// An LU factorisation with row pivoting of a dense row-major matrix.
+/// An LU factorisation with row pivoting of a dense row-major matrix, equilibrated first.
+///
+/// The coupled systems mix units (body inertias a₀·J of 1e15 N·m beside contact-force
+/// coefficients of 1), so the matrix is scaled to unit row and column maxima before the
+/// elimination, A' = R·A·C: pivoting and the singularity test are then relative to each
+/// row's and column's own size, not to the largest entry of the whole matrix.
 #[derive(Debug, Clone)]
 pub struct DenseLu {
     n: usize,
     a: Vec<f64>,
     piv: Vec<usize>,
+    row: Vec<f64>,
+    col: Vec<f64>,
 }
 
 /// The matrix is singular to working precision.
@@ -20,7 +27,18 @@ impl DenseLu {
     pub fn new(n: usize, mut a: Vec<f64>) -> Result<Self, Singular> {
         assert_eq!(a.len(), n * n);
         let mut piv = vec![0; n];
-        let scale = a.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        let inv_max = |m: f64| if m > 0.0 && m.is_finite() { 1.0 / m } else { 1.0 };
+        let row: Vec<f64> =
+            (0..n).map(|i| inv_max(a[i * n..(i + 1) * n].iter().fold(0.0f64, |m, v| m.max(v.abs())))).collect();
+        for i in 0..n {
+            a[i * n..(i + 1) * n].iter_mut().for_each(|v| *v *= row[i]);
+        }
+        let col: Vec<f64> = (0..n).map(|j| inv_max((0..n).fold(0.0f64, |m, i| m.max(a[i * n + j].abs())))).collect();
+        for i in 0..n {
+            a[i * n..(i + 1) * n].iter_mut().zip(&col).for_each(|(v, c)| *v *= c);
+        }
+        // Entries are now at most 1 with a 1 in every row and column.
+        let scale = 1.0;
         for k in 0..n {
             let (mut p, mut best) = (k, a[k * n + k].abs());
             for i in k + 1..n {
@@ -52,12 +70,13 @@ impl DenseLu {
                 }
             }
         }
-        Ok(DenseLu { n, a, piv })
+        Ok(DenseLu { n, a, piv, row, col })
     }
 
     /// Solve A·x = b in place.
     pub fn solve(&self, b: &mut [f64]) {
         let (n, a) = (self.n, &self.a);
+        b.iter_mut().zip(&self.row).for_each(|(v, r)| *v *= r);
         for k in 0..n {
             b.swap(k, self.piv[k]);
         }
@@ -75,6 +94,7 @@ impl DenseLu {
             }
             b[i] = s / a[i * n + i];
         }
+        b.iter_mut().zip(&self.col).for_each(|(v, c)| *v *= c);
     }
 }
 
@@ -96,6 +116,20 @@ mod tests {
         let xr = Mat::from_fn(n, n, f).partial_piv_lu().solve(&rhs);
         for i in 0..n {
             assert!((x[i] - xr[(i, 0)]).abs() < 1e-11 * xr[(i, 0)].abs().max(1.0));
+        }
+    }
+
+    /// Rows and columns of very different size (a body inertia term of 1e15 beside contact-force
+    /// coefficients of 1) are solved to round-off, not declared singular.
+    #[test]
+    fn badly_scaled_system_is_solved() {
+        let a = vec![3.3e15, 2.0e6, 0.0, 4.0e6, 1.0, 0.5, 0.0, 0.25, 2.0e-3];
+        let lu = DenseLu::new(3, a.clone()).unwrap();
+        let x = [1.0e-9, 2.0, -3.0];
+        let mut b: Vec<f64> = (0..3).map(|i| (0..3).map(|j| a[i * 3 + j] * x[j]).sum()).collect();
+        lu.solve(&mut b);
+        for i in 0..3 {
+            assert!((b[i] - x[i]).abs() < 1e-12 * x[i].abs(), "{i}: {} vs {}", b[i], x[i]);
         }
     }
 

@@ -36,6 +36,14 @@ pub struct Discretisation {
     pub a1: f64,
     /// Speed entering the convective terms [m/s]: V, or 0 to drop them.
     pub v_conv: f64,
+    /// Factor on the vehicle's inertia forces [-]: 1/(1 − α) for HHT-α, 1 for Newmark's average
+    /// acceleration and for a static solve. (The track's is already in Â.)
+    pub inertia: f64,
+}
+
+impl Discretisation {
+    /// The static solve: no inertia, no damping, no convective terms.
+    pub const STATIC: Discretisation = Discretisation { a0: 0.0, a1: 0.0, v_conv: 0.0, inertia: 1.0 };
 }
 
 /// History terms of the step: ẋ = a₁x − h_v and ẍ = a₀x − h_a for track (u) and bodies (q).
@@ -48,6 +56,9 @@ pub struct History<'a> {
     pub hqv: &'a [f64],
     /// Body h_a.
     pub hqa: &'a [f64],
+    /// HHT-α history of each wheel's equation, α/(1 − α)·(its non-inertial forces at the last
+    /// step) [N]; empty for Newmark's average acceleration (α = 0).
+    pub ew: &'a [f64],
 }
 
 /// Reusable buffers of the coupled solve.
@@ -83,8 +94,9 @@ fn row_dot(row: &[f64; 4], p: &RailPoint, v: &[f64]) -> f64 {
 /// Solve the coupled step. The workspace keeps columns of `fac⁻¹` between calls: use one
 /// workspace per factor (a change of factor is detected by its address and drops them).
 /// On entry `u` holds the track right-hand side r (no wheel forces); on exit the track
-/// displacements. `rq` is the body right-hand side
-/// F_q + M_qq h_qa + C_qq h_qv. Body DOFs and contact forces are left in `ws`.
+/// displacements. `rq` is the body right-hand side F_q + M_qq h_qa + C_qq h_qv (with HHT-α,
+/// h_qa also carries the α history, see [`crate::simulate`]). Body DOFs and contact forces are
+/// left in `ws`.
 #[allow(clippy::too_many_arguments)]
 pub fn solve_step(
     fac: &BandedLdlt,
@@ -171,7 +183,7 @@ pub fn solve_step(
     for i in 0..nq {
         for l in 0..nq {
             let m = if i == l { train.mq[i] } else { 0.0 };
-            ws.mat[i * ns + l] = train.kij(i, l) + d.a1 * train.cij(i, l) + d.a0 * m;
+            ws.mat[i * ns + l] = train.kij(i, l) + d.a1 * train.cij(i, l) + d.a0 * d.inertia * m;
         }
         let mut r = rq[i];
         for (a, &j) in ws.active.iter().enumerate() {
@@ -190,9 +202,9 @@ pub fn solve_step(
     for (a, &j) in ws.active.iter().enumerate() {
         let row = nq + a;
         let wj = train.w_index(j);
-        let mj = train.mw[j];
+        let mj = train.mw[j] * d.inertia;
         ws.mat[row * ns + nq + a] += 1.0;
-        let mut r = train.fw[j] - mj * ws.ba[a];
+        let mut r = train.fw[j] - mj * ws.ba[a] - hist.ew.get(j).copied().unwrap_or(0.0);
         for b in 0..na {
             ws.mat[row * ns + nq + b] += mj * aa(a, b);
         }
@@ -238,7 +250,7 @@ pub fn solve_step(
     for j in 0..nw {
         if !points[j].active {
             let wj = train.w_index(j);
-            let mut f = train.fw[j];
+            let mut f = train.fw[j] - hist.ew.get(j).copied().unwrap_or(0.0);
             for l in 0..nq {
                 let qd = d.a1 * ws.q[l] - hist.hqv[l];
                 f -= train.kij(wj, l) * ws.q[l] + train.cij(wj, l) * qd;

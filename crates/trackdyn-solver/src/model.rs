@@ -7,6 +7,13 @@ use crate::resonance::Resonance;
 use crate::track::Track;
 use crate::vehicle::Train;
 
+/// Default high-frequency spectral radius ρ∞ for trains of more than one wheel (HHT-α with
+/// α = 0.053): enough to stop the growth of unresolved modes that average acceleration shows
+/// under several moving contacts (8 cars at 80 steps per period: contact-force increase 1.25
+/// with ρ∞ = 1, 0.069 with 0.9, 0.070 at 320 steps per period), while changing the resolved
+/// response by less than 0.1% (docs/vehicles.md, "Numerical stability").
+pub const MULTI_WHEEL_SPECTRAL_RADIUS: f64 = 0.9;
+
 /// Most time steps one run may take.
 pub const MAX_STEPS: usize = 20_000_000;
 
@@ -19,6 +26,11 @@ pub struct Solver {
     pub steps: usize,
     /// Convective terms of the moving contact on.
     pub convective: bool,
+    /// HHT-α parameter α = (1 − ρ∞)/(1 + ρ∞) [-], in [0, 1/3]; 0 is Newmark's average
+    /// acceleration.
+    pub alpha: f64,
+    /// The high-frequency spectral radius ρ∞ it comes from [-].
+    pub spectral_radius: f64,
     /// Highest frequency the automatic rule resolves [Hz] (loaded-track or pad-passing).
     pub f_max: f64,
 }
@@ -87,6 +99,11 @@ impl ModelParams {
             ck.push("solver.steps_per_period", "must be a number >= 4", s.steps_per_period);
         }
         ck.non_negative("solver.extra_time", s.extra_time);
+        if let Some(r) = s.spectral_radius
+            && !(r.is_finite() && (0.5..=1.0).contains(&r))
+        {
+            ck.push("solver.spectral_radius", "must be a number in [0.5, 1] (1: average acceleration)", r);
+        }
         if let Some(dt) = s.time_step {
             ck.positive("solver.time_step", dt);
         }
@@ -141,7 +158,9 @@ impl ModelParams {
                 dt,
             ));
         }
-        let solver = Solver { dt, steps: steps as usize, convective: s.convective_terms, f_max };
+        let rho = s.spectral_radius.unwrap_or(if train.system.nw > 1 { MULTI_WHEEL_SPECTRAL_RADIUS } else { 1.0 });
+        let alpha = (1.0 - rho) / (1.0 + rho);
+        let solver = Solver { dt, steps: steps as usize, convective: s.convective_terms, alpha, spectral_radius: rho, f_max };
         let output = Output {
             probe,
             window: (w0 * len, w1 * len),

@@ -374,6 +374,16 @@ pub struct SolverParams {
     /// simplified symmetric formulation.
     #[serde(default = "default_true")]
     pub convective_terms: bool,
+    /// High-frequency spectral radius ρ∞ of the time integrator [-]; in [0.5, 1]. 1: Newmark's
+    /// average acceleration (β = 1/4, γ = 1/2) as in the report, second order and without
+    /// numerical dissipation. Below 1: the HHT-α method (Hilber, Hughes & Taylor 1977) with
+    /// α = (1 − ρ∞)/(1 + ρ∞), still second order, which damps the modes the step cannot
+    /// resolve. Omit for the default: 1 for a train of one wheel (the report's model), 0.9 for
+    /// more wheels, whose moving contacts pump energy into those unresolved modes under average
+    /// acceleration until the response grows without bound (docs/vehicles.md, "Numerical
+    /// stability").
+    #[serde(default)]
+    pub spectral_radius: Option<f64>,
     /// Simulated time after the last wheel has left the meshed track [s]; >= 0. Default 0.
     #[serde(default)]
     pub extra_time: f64,
@@ -396,6 +406,7 @@ impl Default for SolverParams {
             steps_per_element: default_steps_per_element(),
             steps_per_period: default_steps_per_period(),
             convective_terms: true,
+            spectral_radius: None,
             extra_time: 0.0,
         }
     }

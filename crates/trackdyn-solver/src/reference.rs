@@ -73,7 +73,8 @@ pub fn solve_step(
         })
         .collect();
     // The contact force of wheel j in the unknowns:
-    // F_j = fw_j − m_j ẅ_j − Σ_l (K_jl q_l + C_jl q̇_l) − Σ_k (K_jk w_k + C_jk ẇ_k),
+    // F_j = fw_j − s·m_j ẅ_j − e_j − Σ_l (K_jl q_l + C_jl q̇_l) − Σ_k (K_jk w_k + C_jk ẇ_k)
+    // (s = 1/(1 − α) and e_j the HHT-α history; s = 1, e_j = 0 for average acceleration),
     // with q̇ = a₁q − h_qv. The track rows get + Nⱼᵀ·(m_j ẅ_j + … ) on the left and
     // Nⱼᵀ·(fw_j + m_j ba_j + Σ C_jl h_qv,l + Σ C_jk bv_k) on the right.
     for (a, &j) in active.iter().enumerate() {
@@ -81,11 +82,12 @@ pub fn solve_step(
         let nj = &p.shape.n;
         let wj = train.w_index(j);
         let (_, wa, _, ba) = kin[a];
-        let mut r = train.fw[j] + train.mw[j] * ba;
+        let mj = train.mw[j] * d.inertia;
+        let mut r = train.fw[j] + mj * ba - hist.ew.get(j).copied().unwrap_or(0.0);
         // Coefficients of F_j's negative over u (per element DOF of each active wheel k).
         let mut over_u: Vec<(usize, f64)> = Vec::with_capacity(4 * active.len());
         for m in 0..4 {
-            over_u.push((p.dofs[m], train.mw[j] * wa[m]));
+            over_u.push((p.dofs[m], mj * wa[m]));
         }
         for (a2, &k) in active.iter().enumerate() {
             let wk = train.w_index(k);
@@ -121,7 +123,7 @@ pub fn solve_step(
     for i in 0..nq {
         for l in 0..nq {
             let m = if i == l { train.mq[i] } else { 0.0 };
-            let v = train.kij(i, l) + d.a1 * train.cij(i, l) + d.a0 * m;
+            let v = train.kij(i, l) + d.a1 * train.cij(i, l) + d.a0 * d.inertia * m;
             if v != 0.0 {
                 t.push(Triplet::new(n + i, n + l, v));
             }
@@ -164,7 +166,7 @@ pub fn solve_step(
     };
     for j in 0..nw {
         let wj = train.w_index(j);
-        let mut f = train.fw[j];
+        let mut f = train.fw[j] - hist.ew.get(j).copied().unwrap_or(0.0);
         for l in 0..nq {
             f -= train.kij(wj, l) * out.q[l] + train.cij(wj, l) * qd[l];
         }
@@ -172,7 +174,7 @@ pub fn solve_step(
             let (_, wa, _, ba) = kin[a];
             let p = &points[j];
             let acc = (0..4).map(|m| wa[m] * u[p.dofs[m]]).sum::<f64>() - ba;
-            f -= train.mw[j] * acc;
+            f -= train.mw[j] * d.inertia * acc;
             for (a2, &k) in active.iter().enumerate() {
                 let wk = train.w_index(k);
                 f -= train.kij(wj, wk) * wpos(k) + train.cij(wj, wk) * wdot(a2);

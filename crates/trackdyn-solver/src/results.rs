@@ -16,7 +16,8 @@ pub struct WheelResult {
     pub contact_force_min_n: f64,
     /// max / static − 1 in the window [-].
     pub contact_force_increase: f64,
-    /// Largest contact force over the whole passage, entry transient included [N].
+    /// Largest contact force over the whole passage, the transients of entering and leaving the
+    /// meshed track included [N].
     pub contact_force_max_whole_n: f64,
     /// Largest low-pass filtered contact force in the window [N] (NaN without a filter).
     pub contact_force_max_filtered_n: f64,
@@ -58,7 +59,7 @@ pub struct Results {
     pub contact_force_static_n: f64,
     /// Largest per-wheel (max / static − 1) in the window [-].
     pub contact_force_increase: f64,
-    /// Largest contact force over the whole passage [N].
+    /// Largest contact force over the whole passage, end transients included [N].
     pub contact_force_max_whole_n: f64,
     /// Smallest contact force over the whole passage [N].
     pub contact_force_min_whole_n: f64,
@@ -92,6 +93,9 @@ pub struct Results {
     pub steps: u64,
     /// Time step [s].
     pub dt_s: f64,
+    /// High-frequency spectral radius ρ∞ of the integrator [-]: 1 is Newmark's average
+    /// acceleration, below 1 HHT-α (`solver.spectral_radius`).
+    pub spectral_radius: f64,
     /// Number of track DOFs.
     pub dof: u64,
     /// Per-wheel results.
@@ -151,6 +155,7 @@ impl Results {
             c("window_end_m", "m", F64(self.window_end_m)),
             c("steps", "1", U64(self.steps)),
             c("dt_s", "s", F64(self.dt_s)),
+            c("spectral_radius", "1", F64(self.spectral_radius)),
             c("dof", "1", U64(self.dof)),
         ]
     }
@@ -211,6 +216,7 @@ impl Results {
             window_end_m: 0.0,
             steps: 0,
             dt_s: 0.0,
+            spectral_radius: 1.0,
             dof: 0,
             wheels: vec![],
             vehicles: vec![],

@@ -1,9 +1,20 @@
-//! The time loop: Newmark-β average acceleration over the coupled vehicle–track system.
+//! The time loop: Newmark-β average acceleration (or HHT-α) over the coupled vehicle–track
+//! system.
 //!
 //! The integrator owns time: it forms Â = K + a₁C + a₀M once, factors it, starts from the
 //! static equilibrium of the train standing at its start position, and at every step hands
 //! the right-hand side and the wheels' rail points to [`crate::interaction::solve_step`],
 //! then tells the observers.
+//!
+//! **HHT-α** (`solver.spectral_radius` ρ∞ < 1; Hilber, Hughes & Taylor 1977): every equation
+//! of the coupled system (track, wheels, bodies) is balanced as
+//! M·ẍₙ₊₁ + (1 − α)·gₙ₊₁ + α·gₙ = 0, with g the stiffness, damping, contact and external forces,
+//! α = (1 − ρ∞)/(1 + ρ∞), and Newmark's relations with γ = 1/2 + α, β = (1 + α)²/4; the wheel
+//! constraint w = N·u holds at tₙ₊₁. Divided by (1 − α) it is the average-acceleration step with
+//! the inertia scaled by s = 1/(1 − α) (so Â = K + a₁C + s·a₀M, still constant) and a known
+//! history force −α·s·gₙ. The balance at tₙ gives gₙ = −s·(M·ẍₙ + α·gₙ₋₁), so gₙ = M·Eₙ
+//! with Eₙ = −s·(ẍₙ + α·Eₙ₋₁) and E₀ = 0 (static start: g₀ = 0), carried per DOF: no product
+//! with K or with the contact forces is needed, only vector updates.
 
 use crate::banded::BandedLdlt;
 use crate::interaction::{Discretisation, History, Workspace, solve_step};
@@ -85,7 +96,13 @@ pub struct Newmark {
 impl Newmark {
     /// Average-acceleration constants for step `dt` [s].
     pub fn average_acceleration(dt: f64) -> Self {
-        let (beta, gamma) = (0.25, 0.5);
+        Self::hht(dt, 0.0)
+    }
+
+    /// HHT-α constants for step `dt` [s] and α in [0, 1/3]: γ = 1/2 + α, β = (1 + α)²/4
+    /// (α = 0: average acceleration).
+    pub fn hht(dt: f64, alpha: f64) -> Self {
+        let (beta, gamma) = (0.25 * (1.0 + alpha) * (1.0 + alpha), 0.5 + alpha);
         Newmark {
             a0: 1.0 / (beta * dt * dt),
             a1: gamma / (beta * dt),
@@ -147,6 +164,16 @@ fn wheel_points(model: &Model, front: f64, xs: &mut [f64], pts: &mut [RailPoint]
     }
 }
 
+/// Acceleration of a wheel following the rail at `p` [m/s²]: N·ü + 2V·N′·u̇ + V²·N″·u (V the
+/// convective speed, 0 to drop those terms); 0 on a rigid rail.
+fn wheel_acceleration(p: &RailPoint, u: &[f64], ud: &[f64], udd: &[f64], vc: f64) -> f64 {
+    if !p.active {
+        return 0.0;
+    }
+    let s = &p.shape;
+    (0..4).map(|k| s.n[k] * udd[p.dofs[k]] + 2.0 * vc * s.dn[k] * ud[p.dofs[k]] + vc * vc * s.ddn[k] * u[p.dofs[k]]).sum()
+}
+
 /// Integrate the model from its static initial state, calling the observers at each step.
 pub fn integrate(model: &Model, observers: &mut [&mut dyn Observer]) -> Result<(), SolverError> {
     integrate_with(model, observers, SolvePath::Fast)
@@ -159,9 +186,12 @@ pub fn integrate_with(model: &Model, observers: &mut [&mut dyn Observer], path: 
     let (n, nq, nw) = (tr.ndof, sys.nq, sys.nw);
     let dt = model.solver.dt;
     let v = model.train.speed;
-    let nm = Newmark::average_acceleration(dt);
+    let alpha = model.solver.alpha;
+    let nm = Newmark::hht(dt, alpha);
+    // Inertia factor of HHT-α (1 for average acceleration).
+    let s = 1.0 / (1.0 - alpha);
     let damped = !tr.c.is_zero();
-    let a_hat = tr.k.combine(1.0, &tr.m, nm.a0).combine(1.0, &tr.c, nm.a1);
+    let a_hat = tr.k.combine(1.0, &tr.m, nm.a0 * s).combine(1.0, &tr.c, nm.a1);
 
     let mut xs = vec![0.0; nw];
     let mut hints = vec![0usize; nw];
@@ -181,8 +211,8 @@ pub fn integrate_with(model: &Model, observers: &mut [&mut dyn Observer], path: 
     stat.step(
         sys,
         &pts,
-        Discretisation { a0: 0.0, a1: 0.0, v_conv: 0.0 },
-        &History { hv: &zeros_n, ha: &zeros_n, hqv: &zeros_q, hqa: &zeros_q },
+        Discretisation::STATIC,
+        &History { hv: &zeros_n, ha: &zeros_n, hqv: &zeros_q, hqa: &zeros_q, ew: &[] },
         &sys.fq,
         &mut u,
     )?;
@@ -206,8 +236,15 @@ pub fn integrate_with(model: &Model, observers: &mut [&mut dyn Observer], path: 
         };
     view(0, 0.0, front0, &u, &ud, &q, &qdd, &xs, &pts, &static_force);
 
-    let d = Discretisation { a0: nm.a0, a1: nm.a1, v_conv: if model.solver.convective { v } else { 0.0 } };
+    let vc = if model.solver.convective { v } else { 0.0 };
+    let d = Discretisation { a0: nm.a0, a1: nm.a1, v_conv: vc, inertia: s };
     let (mut hv, mut ha) = (vec![0.0; n], vec![0.0; n]);
+    // HHT-α histories E of track, bodies and wheels (module docs), and the vectors the mass
+    // matrices multiply; untouched (empty) for average acceleration.
+    let hht = alpha > 0.0;
+    let dim = |k: usize| if hht { k } else { 0 };
+    let (mut et, mut xa) = (vec![0.0; dim(n)], vec![0.0; dim(n)]);
+    let (mut eq, mut ew, mut ewf) = (vec![0.0; dim(nq)], vec![0.0; dim(nw)], vec![0.0; dim(nw)]);
     let (mut hqv, mut hqa) = (vec![0.0; nq], vec![0.0; nq]);
     let mut rq = vec![0.0; nq];
     let mut un = vec![0.0; n];
@@ -219,11 +256,23 @@ pub fn integrate_with(model: &Model, observers: &mut [&mut dyn Observer], path: 
         wheel_points(model, front, &mut xs, &mut pts, &mut hints);
         nm.history(&u, &ud, &udd, &mut hv, &mut ha);
         nm.history(&q, &qd, &qdd, &mut hqv, &mut hqa);
-        m_rows.mul2(&ha, damped.then_some((&c_rows, &hv[..])), &mut un);
-        for i in 0..nq {
-            rq[i] = sys.fq[i] + sys.mq[i] * hqa[i] + (0..nq).map(|l| cqq[i * nq + l] * hqv[l]).sum::<f64>();
+        if hht {
+            for i in 0..n {
+                xa[i] = s * (ha[i] - alpha * et[i]);
+            }
+            for j in 0..nw {
+                ewf[j] = alpha * s * sys.mw[j] * ew[j];
+            }
+            m_rows.mul2(&xa, damped.then_some((&c_rows, &hv[..])), &mut un);
+        } else {
+            m_rows.mul2(&ha, damped.then_some((&c_rows, &hv[..])), &mut un);
         }
-        stepper.step(sys, &pts, d, &History { hv: &hv, ha: &ha, hqv: &hqv, hqa: &hqa }, &rq, &mut un)?;
+        for i in 0..nq {
+            let xq = if hht { s * (hqa[i] - alpha * eq[i]) } else { hqa[i] };
+            rq[i] = sys.fq[i] + sys.mq[i] * xq + (0..nq).map(|l| cqq[i * nq + l] * hqv[l]).sum::<f64>();
+        }
+        let h = History { hv: &hv, ha: &ha, hqv: &hqv, hqa: &hqa, ew: &ewf };
+        stepper.step(sys, &pts, d, &h, &rq, &mut un)?;
         std::mem::swap(&mut u, &mut un);
         for i in 0..n {
             ud[i] = nm.a1 * u[i] - hv[i];
@@ -233,6 +282,17 @@ pub fn integrate_with(model: &Model, observers: &mut [&mut dyn Observer], path: 
         for i in 0..nq {
             qd[i] = nm.a1 * q[i] - hqv[i];
             qdd[i] = nm.a0 * q[i] - hqa[i];
+        }
+        if hht {
+            for i in 0..n {
+                et[i] = -s * (udd[i] + alpha * et[i]);
+            }
+            for i in 0..nq {
+                eq[i] = -s * (qdd[i] + alpha * eq[i]);
+            }
+            for j in 0..nw {
+                ew[j] = -s * (wheel_acceleration(&pts[j], &u, &ud, &udd, vc) + alpha * ew[j]);
+            }
         }
         let force = stepper.force();
         if force.iter().any(|f| !f.is_finite()) || qdd.iter().any(|a| !a.is_finite()) {
@@ -343,6 +403,7 @@ fn finish(model: &Model, env: &Envelope) -> Result<Results, SolverError> {
         window_end_m: model.output.window.1,
         steps: model.solver.steps as u64,
         dt_s: model.solver.dt,
+        spectral_radius: model.solver.spectral_radius,
         dof: model.track.ndof as u64,
         wheels,
         vehicles,

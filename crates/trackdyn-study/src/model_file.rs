@@ -12,12 +12,12 @@ use crate::path;
 #[derive(Debug, thiserror::Error)]
 pub enum ModelFileError {
     /// The file cannot be read.
-    #[error("cannot read {path}: {source}")]
+    #[error("cannot read {path}: {error}")]
     Io {
         /// The file.
         path: PathBuf,
         /// The cause.
-        source: std::io::Error,
+        error: std::io::Error,
     },
     /// The file is not valid JSON.
     #[error("{path}: invalid JSON at line {line} column {column}: {msg}")]
@@ -38,18 +38,18 @@ pub enum ModelFileError {
     #[error("--set {0}")]
     Override(String),
     /// The model is invalid.
-    #[error("{path}: {source}")]
+    #[error("{path}: {error}")]
     Model {
         /// The file.
         path: PathBuf,
         /// The cause.
-        source: SolverError,
+        error: SolverError,
     },
 }
 
 /// Read and parse a JSON file, with line and column on syntax errors.
 pub fn read_json(p: &Path) -> Result<Value, ModelFileError> {
-    let text = std::fs::read_to_string(p).map_err(|source| ModelFileError::Io { path: p.to_path_buf(), source })?;
+    let text = std::fs::read_to_string(p).map_err(|error| ModelFileError::Io { path: p.to_path_buf(), error })?;
     serde_json::from_str(&text).map_err(|e| ModelFileError::Syntax {
         path: p.to_path_buf(),
         line: e.line(),
@@ -98,6 +98,6 @@ pub fn apply_overrides(v: &mut Value, sets: &[String]) -> Result<(), ModelFileEr
 pub fn load_model(p: &Path, sets: &[String]) -> Result<Model, ModelFileError> {
     let mut v = model_value(p)?;
     apply_overrides(&mut v, sets)?;
-    let wrap = |source| ModelFileError::Model { path: p.to_path_buf(), source };
+    let wrap = |error| ModelFileError::Model { path: p.to_path_buf(), error };
     ModelParams::from_json_value(&v).map_err(wrap)?.validate().map_err(wrap)
 }
