@@ -155,9 +155,10 @@ fn report_car(cars: u32, overrides: &[(&str, Value)]) -> Model {
 #[test]
 fn several_cars_do_not_grow_at_coarse_steps() {
     let coarse = simulate::run(&report_car(4, &[("steps_per_period", json!(40))]), false).unwrap().results;
-    let fine = simulate::run(&report_car(4, &[("steps_per_period", json!(320)), ("spectral_radius", json!(1.0))]), false)
-        .unwrap()
-        .results;
+    let fine =
+        simulate::run(&report_car(4, &[("steps_per_period", json!(320)), ("spectral_radius", json!(1.0))]), false)
+            .unwrap()
+            .results;
     assert_eq!(coarse.spectral_radius, 0.9);
     let close = |a: f64, b: f64, what: &str| {
         assert!((a - b).abs() < 0.01 * b.abs(), "{what}: {a} at 40 steps/period vs {b} at 320");
@@ -167,6 +168,10 @@ fn several_cars_do_not_grow_at_coarse_steps() {
     close(coarse.sprung_acceleration_max_m_s2, fine.sprung_acceleration_max_m_s2, "car-body acceleration [m/s²]");
     // Wheel j of car c against the same wheel of the first car (four wheels per car).
     for (j, w) in coarse.wheels.iter().enumerate() {
-        close(w.contact_force_max_n, coarse.wheels[j % 4].contact_force_max_n, &format!("wheel {j} against wheel {}", j % 4));
+        close(
+            w.contact_force_max_n,
+            coarse.wheels[j % 4].contact_force_max_n,
+            &format!("wheel {j} against wheel {}", j % 4),
+        );
     }
 }

@@ -42,7 +42,23 @@ enum Command {
     PlotHistory(commands::plot_history::Args),
 }
 
+/// `trackdyn plan STUDY | head` closes stdout early: end quietly with the status of a Unix tool
+/// stopped by SIGPIPE (128 + 13) instead of printing a panic (Rust ignores SIGPIPE, so printing
+/// to a closed pipe panics in `println!`).
+fn quiet_on_broken_pipe() {
+    let default = std::panic::take_hook();
+    std::panic::set_hook(Box::new(move |info| {
+        let p = info.payload();
+        let msg = p.downcast_ref::<String>().map(String::as_str).or_else(|| p.downcast_ref::<&str>().copied());
+        if msg.is_some_and(|m| m.starts_with("failed printing to stdout") && m.contains("Broken pipe")) {
+            std::process::exit(141);
+        }
+        default(info);
+    }));
+}
+
 fn main() -> std::process::ExitCode {
+    quiet_on_broken_pipe();
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Run(a) => commands::run::run(a),

@@ -160,7 +160,8 @@ impl ModelParams {
         }
         let rho = s.spectral_radius.unwrap_or(if train.system.nw > 1 { MULTI_WHEEL_SPECTRAL_RADIUS } else { 1.0 });
         let alpha = (1.0 - rho) / (1.0 + rho);
-        let solver = Solver { dt, steps: steps as usize, convective: s.convective_terms, alpha, spectral_radius: rho, f_max };
+        let solver =
+            Solver { dt, steps: steps as usize, convective: s.convective_terms, alpha, spectral_radius: rho, f_max };
         let output = Output {
             probe,
             window: (w0 * len, w1 * len),

@@ -171,7 +171,9 @@ fn wheel_acceleration(p: &RailPoint, u: &[f64], ud: &[f64], udd: &[f64], vc: f64
         return 0.0;
     }
     let s = &p.shape;
-    (0..4).map(|k| s.n[k] * udd[p.dofs[k]] + 2.0 * vc * s.dn[k] * ud[p.dofs[k]] + vc * vc * s.ddn[k] * u[p.dofs[k]]).sum()
+    (0..4)
+        .map(|k| s.n[k] * udd[p.dofs[k]] + 2.0 * vc * s.dn[k] * ud[p.dofs[k]] + vc * vc * s.ddn[k] * u[p.dofs[k]])
+        .sum()
 }
 
 /// Integrate the model from its static initial state, calling the observers at each step.

@@ -78,7 +78,8 @@ pub fn run(a: Args) -> anyhow::Result<ExitCode> {
                 vals.iter().map(Value::to_string).collect()
             };
             let unit = p.unit.as_deref().map(|u| format!(" [{u}]")).unwrap_or_default();
-            println!("  {}{unit}: {} values: {}", p.path, vals.len(), show.join(", "));
+            let noun = if vals.len() == 1 { "value" } else { "values" };
+            println!("  {}{unit}: {} {noun}: {}", p.path, vals.len(), show.join(", "));
         }
         if let (Some(s), Some(sel)) = (a.shard, &shard_runs) {
             println!("  shard {s}: {} runs", sel.len());
