@@ -21,7 +21,7 @@ const V: f64 = 45.0;
 
 /// Probe and x = 1 m deflection histories. Every run lasts until the last force of the whole
 /// train has left the mesh (`extra_time` makes up for a shorter single run).
-fn histories(forces: &[(f64, f64)]) -> (Vec<f64>, Vec<f64>) {
+fn histories(forces: &[(f64, f64)], rho: f64) -> (Vec<f64>, Vec<f64>) {
     let last = forces.iter().fold(0.0f64, |m, f| m.max(f.0));
     let extra = (FORCES[3].0 - last) / V;
     let vehicles: Vec<_> =
@@ -29,21 +29,29 @@ fn histories(forces: &[(f64, f64)]) -> (Vec<f64>, Vec<f64>) {
     let m = model(json!({
         "track": short_track(9.0),
         "train": {"speed": V, "vehicles": vehicles},
-        "solver": {"time_step": 2.5e-4, "extra_time": extra},
+        "solver": {"time_step": 2.5e-4, "extra_time": extra, "spectral_radius": rho},
         "output": {"history_points": [1.0]}
     }));
     let h = simulate::run(&m, true).unwrap().history.unwrap();
     (column(&h, "rail_deflection_probe_m").to_vec(), column(&h, "rail_deflection_at_1_m").to_vec())
 }
 
+/// For average acceleration and for HHT-α (set explicitly: by default a single force would get
+/// ρ∞ = 1 and the train 0.9, two different integrators).
 #[test]
 fn moving_force_train_is_the_sum_of_single_forces() {
-    let (train_probe, train_x1) = histories(&FORCES);
+    for rho in [1.0, 0.8] {
+        superposition_holds(rho);
+    }
+}
+
+fn superposition_holds(rho: f64) {
+    let (train_probe, train_x1) = histories(&FORCES, rho);
     let mut sum_probe = vec![0.0; train_probe.len()];
     let mut sum_x1 = vec![0.0; train_x1.len()];
     let mut n = train_probe.len();
     for f in FORCES {
-        let (p, x1) = histories(&[f]);
+        let (p, x1) = histories(&[f], rho);
         n = n.min(p.len());
         for i in 0..n {
             sum_probe[i] += p[i];
