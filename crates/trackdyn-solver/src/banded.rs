@@ -73,23 +73,27 @@ impl SymBanded {
         SymBanded { n: self.n, b: self.b, data }
     }
 
-    /// True when every stored entry is zero.
-    pub fn is_zero(&self) -> bool {
-        self.data.iter().all(|&v| v == 0.0)
-    }
-
-    /// The same matrix with both triangles stored by rows, for fast products.
-    pub fn to_rows(&self) -> BandRows {
+    /// The same matrix with both triangles stored by rows, structural zeros dropped, for fast
+    /// products: the band is as wide as the widest element (rail and slab DOFs interleaved),
+    /// while a row of the mass matrix couples only the DOFs of one beam, and the damping of a
+    /// track without pad or foundation damping lives in the end elements alone.
+    pub fn to_sparse(&self) -> SparseRows {
         let (n, b) = (self.n, self.b);
-        let w = 2 * b + 1;
-        let mut data = vec![0.0; n * w];
+        let mut sp = SparseRows { n, rows: vec![], ptr: vec![0], cols: vec![], vals: vec![] };
         for i in 0..n {
             for j in i.saturating_sub(b)..(i + b + 1).min(n) {
-                // data[i*w + (j + b - i)] = A[i][j]
-                data[i * w + (j + b - i)] = self.get(i, j);
+                let v = self.get(i, j);
+                if v != 0.0 {
+                    sp.cols.push(j);
+                    sp.vals.push(v);
+                }
+            }
+            if sp.cols.len() > sp.ptr[sp.ptr.len() - 1] {
+                sp.rows.push(i);
+                sp.ptr.push(sp.cols.len());
             }
         }
-        BandRows { n, b, data }
+        sp
     }
 
     /// y += A·x.
@@ -163,100 +167,44 @@ impl SymBanded {
     }
 }
 
-/// A banded matrix stored by full rows: `data[i*(2b+1) + (j + b − i)]` = A[i][j].
+/// A square matrix of order `n` stored by its nonempty rows (compressed rows): row
+/// `rows[r]` holds the entries `vals[ptr[r]..ptr[r + 1]]` in the columns `cols[..]`, ascending.
 #[derive(Debug, Clone, PartialEq)]
-pub struct BandRows {
+pub struct SparseRows {
     n: usize,
-    b: usize,
-    data: Vec<f64>,
+    rows: Vec<usize>,
+    ptr: Vec<usize>,
+    cols: Vec<usize>,
+    vals: Vec<f64>,
 }
 
-impl BandRows {
-    /// y = A·x (overwrites y).
-    pub fn mul(&self, x: &[f64], y: &mut [f64]) {
-        self.mul2(x, None, y);
+impl SparseRows {
+    /// Stored (nonzero) entries.
+    pub fn nnz(&self) -> usize {
+        self.vals.len()
     }
 
-    /// y = A·x + B·z for a second matrix `other` of the same shape (overwrites y): one pass
-    /// over both, as the Newmark right-hand side M·h_a + C·h_v needs.
+    /// y = A·x (overwrites y).
     ///
     /// # Panics
-    /// If `other` has a different order or bandwidth.
-    pub fn mul2(&self, x: &[f64], other: Option<(&BandRows, &[f64])>, y: &mut [f64]) {
-        let (n, b) = (self.n, self.b);
-        if let Some((o, _)) = other {
-            assert_eq!((o.n, o.b), (n, b), "mul2: matrices of different shape");
-        }
-        let w = 2 * b + 1;
-        let edge = |i: usize, data: &[f64], x: &[f64]| -> f64 {
-            let row = &data[i * w..(i + 1) * w];
-            (i.saturating_sub(b)..(i + b + 1).min(n)).map(|j| row[j + b - i] * x[j]).sum()
-        };
-        let head = b.min(n);
-        let tail = n.saturating_sub(b).max(head);
-        for i in (0..head).chain(tail..n) {
-            y[i] = edge(i, &self.data, x) + other.map_or(0.0, |(o, z)| edge(i, &o.data, z));
-        }
-        if tail > head {
-            let (d2, z) = other.map_or((&[][..], &[][..]), |(o, z)| (&o.data[..], z));
-            macro_rules! fixed {
-                ($($bb:literal),*) => {
-                    match b {
-                        $($bb => interior_mul::<$bb, { 2 * $bb + 1 }>(&self.data, x, d2, z, y, head, tail),)*
-                        _ => interior_mul_any(b, &self.data, x, d2, z, y, head, tail),
-                    }
-                };
-            }
-            fixed!(1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16);
-        }
+    /// If `x` or `y` is shorter than the order.
+    pub fn mul(&self, x: &[f64], y: &mut [f64]) {
+        assert!(x.len() >= self.n && y.len() >= self.n, "mul: vectors shorter than the order {}", self.n);
+        y[..self.n].fill(0.0);
+        self.mul_add(x, y);
     }
-}
 
-/// Dot product of a band row with the matching window of x, in four partial sums (so the
-/// additions overlap instead of forming one long dependency chain).
-#[inline(always)]
-fn dot4<const W: usize>(row: &[f64; W], xs: &[f64; W]) -> f64 {
-    let mut acc = [0.0f64; 4];
-    for k in 0..W {
-        acc[k % 4] += row[k] * xs[k];
-    }
-    (acc[0] + acc[1]) + (acc[2] + acc[3])
-}
-
-/// Interior rows `head..tail` of y = A·x (+ B·z when `d2` is not empty), bandwidth known at
-/// compile time so the row loop is unrolled and free of bounds checks.
-#[allow(clippy::too_many_arguments)]
-fn interior_mul<const B: usize, const W: usize>(
-    d1: &[f64],
-    x: &[f64],
-    d2: &[f64],
-    z: &[f64],
-    y: &mut [f64],
-    head: usize,
-    tail: usize,
-) {
-    for i in head..tail {
-        let row: &[f64; W] = d1[i * W..(i + 1) * W].try_into().expect("row width");
-        let xs: &[f64; W] = x[i - B..i - B + W].try_into().expect("window");
-        let mut s = dot4(row, xs);
-        if !d2.is_empty() {
-            let row: &[f64; W] = d2[i * W..(i + 1) * W].try_into().expect("row width");
-            let zs: &[f64; W] = z[i - B..i - B + W].try_into().expect("window");
-            s += dot4(row, zs);
+    /// y += A·x.
+    ///
+    /// # Panics
+    /// If `x` or `y` is shorter than the order.
+    pub fn mul_add(&self, x: &[f64], y: &mut [f64]) {
+        assert!(x.len() >= self.n && y.len() >= self.n, "mul_add: vectors shorter than the order {}", self.n);
+        for (r, &i) in self.rows.iter().enumerate() {
+            let (p0, p1) = (self.ptr[r], self.ptr[r + 1]);
+            let s: f64 = self.cols[p0..p1].iter().zip(&self.vals[p0..p1]).map(|(&j, &a)| a * x[j]).sum();
+            y[i] += s;
         }
-        y[i] = s;
-    }
-}
-
-/// [`interior_mul`] for a bandwidth not specialised at compile time.
-#[allow(clippy::too_many_arguments)]
-fn interior_mul_any(b: usize, d1: &[f64], x: &[f64], d2: &[f64], z: &[f64], y: &mut [f64], head: usize, tail: usize) {
-    let w = 2 * b + 1;
-    for i in head..tail {
-        let dot = |d: &[f64], x: &[f64]| -> f64 {
-            d[i * w..(i + 1) * w].iter().zip(&x[i - b..=i + b]).map(|(a, v)| a * v).sum()
-        };
-        y[i] = dot(d1, x) + if d2.is_empty() { 0.0 } else { dot(d2, z) };
     }
 }
 
@@ -517,7 +465,7 @@ mod tests {
             let a = test_matrix(n, 5);
             let x: Vec<f64> = (0..n).map(|i| (i as f64 * 0.7).cos()).collect();
             let mut y = vec![0.0; n];
-            a.to_rows().mul(&x, &mut y);
+            a.to_sparse().mul(&x, &mut y);
             let dm = dense(&a);
             for i in 0..n {
                 let r: f64 = (0..n).map(|j| dm[(i, j)] * x[j]).sum();
@@ -526,8 +474,8 @@ mod tests {
         }
     }
 
-    /// The kernels specialised per bandwidth (1..=16) and the generic fallback (17 here) agree
-    /// with a dense reference.
+    /// The sparse product and the substitution kernels specialised per bandwidth (1..=16) and
+    /// the generic fallback (17 here) agree with a dense reference.
     #[test]
     fn every_bandwidth_matches_dense() {
         for b in [1, 2, 3, 7, 9, 16, 17] {
@@ -536,9 +484,10 @@ mod tests {
             let dm = dense(&a);
             let x: Vec<f64> = (0..n).map(|i| (i as f64 * 0.31).sin() + 0.2).collect();
             let z: Vec<f64> = (0..n).map(|i| (i as f64 * 0.13).cos()).collect();
-            let rows = a.to_rows();
+            let rows = a.to_sparse();
             let mut y = vec![0.0; n];
-            rows.mul2(&x, Some((&rows, &z)), &mut y);
+            rows.mul(&x, &mut y);
+            rows.mul_add(&z, &mut y);
             for i in 0..n {
                 let r: f64 = (0..n).map(|j| dm[(i, j)] * (x[j] + z[j])).sum();
                 assert!((y[i] - r).abs() < 1e-11, "b={b} i={i}: {} vs {r}", y[i]);
@@ -551,6 +500,20 @@ mod tests {
                 assert!((s[i] - xr[(i, 0)]).abs() < 1e-12, "b={b} i={i}");
             }
         }
+    }
+
+    /// Structural zeros inside the band are not stored, and rows without entries give zero.
+    #[test]
+    fn sparse_rows_drop_zeros() {
+        let mut a = SymBanded::zeros(6, 3);
+        a.add(1, 1, 2.0);
+        a.add(4, 1, -1.0);
+        let sp = a.to_sparse();
+        assert_eq!(sp.nnz(), 3);
+        let x = [1.0, 2.0, 3.0, 4.0, 5.0, 6.0];
+        let mut y = [9.0; 6];
+        sp.mul(&x, &mut y);
+        assert_eq!(y, [0.0, 4.0 - 5.0, 0.0, 0.0, -2.0, 0.0]);
     }
 
     #[test]

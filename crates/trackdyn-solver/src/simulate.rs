@@ -121,6 +121,32 @@ impl Newmark {
             ha[i] = self.a0 * x[i] + self.a2 * xd[i] + self.a3 * xdd[i];
         }
     }
+
+    /// Velocity and acceleration at the new step from its displacement `x` and the history
+    /// terms of the last step (ẋ = a₁x − h_v, ẍ = a₀x − h_a); the velocity is stored in `xd`,
+    /// and `hv`, `ha` are overwritten with the history terms of the new step, in one pass (the
+    /// acceleration of every DOF is needed only there). `each(i, ẍᵢ, h_a,ᵢ)` sees each DOF's
+    /// acceleration and new h_a.
+    #[inline(always)]
+    pub fn advance(
+        &self,
+        x: &[f64],
+        xd: &mut [f64],
+        hv: &mut [f64],
+        ha: &mut [f64],
+        mut each: impl FnMut(usize, f64, f64),
+    ) {
+        let n = x.len();
+        let (xd, hv, ha) = (&mut xd[..n], &mut hv[..n], &mut ha[..n]);
+        for i in 0..n {
+            let v = self.a1 * x[i] - hv[i];
+            let a = self.a0 * x[i] - ha[i];
+            xd[i] = v;
+            hv[i] = self.a1 * x[i] + self.a4 * v + self.a5 * a;
+            ha[i] = self.a0 * x[i] + self.a2 * v + self.a3 * a;
+            each(i, a, ha[i]);
+        }
+    }
 }
 
 /// What a run produced.
@@ -165,14 +191,19 @@ fn wheel_points(model: &Model, front: f64, xs: &mut [f64], pts: &mut [RailPoint]
 }
 
 /// Acceleration of a wheel following the rail at `p` [m/s²]: N·ü + 2V·N′·u̇ + V²·N″·u (V the
-/// convective speed, 0 to drop those terms); 0 on a rigid rail.
-fn wheel_acceleration(p: &RailPoint, u: &[f64], ud: &[f64], udd: &[f64], vc: f64) -> f64 {
+/// convective speed, 0 to drop those terms), with u̇ = a₁u − h_v and ü = a₀u − h_a from the
+/// history terms `hv`, `ha` of the last step; 0 on a rigid rail.
+fn wheel_acceleration(p: &RailPoint, u: &[f64], hv: &[f64], ha: &[f64], nm: &Newmark, vc: f64) -> f64 {
     if !p.active {
         return 0.0;
     }
     let s = &p.shape;
     (0..4)
-        .map(|k| s.n[k] * udd[p.dofs[k]] + 2.0 * vc * s.dn[k] * ud[p.dofs[k]] + vc * vc * s.ddn[k] * u[p.dofs[k]])
+        .map(|k| {
+            let d = p.dofs[k];
+            let (ud, udd) = (nm.a1 * u[d] - hv[d], nm.a0 * u[d] - ha[d]);
+            s.n[k] * udd + 2.0 * vc * s.dn[k] * ud + vc * vc * s.ddn[k] * u[d]
+        })
         .sum()
 }
 
@@ -192,7 +223,6 @@ pub fn integrate_with(model: &Model, observers: &mut [&mut dyn Observer], path: 
     let nm = Newmark::hht(dt, alpha);
     // Inertia factor of HHT-α (1 for average acceleration).
     let s = 1.0 / (1.0 - alpha);
-    let damped = !tr.c.is_zero();
     let a_hat = tr.k.combine(1.0, &tr.m, nm.a0 * s).combine(1.0, &tr.c, nm.a1);
 
     let mut xs = vec![0.0; nw];
@@ -219,7 +249,6 @@ pub fn integrate_with(model: &Model, observers: &mut [&mut dyn Observer], path: 
         &mut u,
     )?;
     let mut ud = vec![0.0; n];
-    let mut udd = vec![0.0; n];
     let mut q = stat.q().to_vec();
     let mut qd = vec![0.0; nq];
     let mut qdd = vec![0.0; nq];
@@ -240,7 +269,9 @@ pub fn integrate_with(model: &Model, observers: &mut [&mut dyn Observer], path: 
 
     let vc = if model.solver.convective { v } else { 0.0 };
     let d = Discretisation { a0: nm.a0, a1: nm.a1, v_conv: vc, inertia: s };
+    // History terms of the static start (at rest): h_v = a₁u, h_a = a₀u.
     let (mut hv, mut ha) = (vec![0.0; n], vec![0.0; n]);
+    nm.history(&u, &zeros_n, &zeros_n, &mut hv, &mut ha);
     // HHT-α histories E of track, bodies and wheels (module docs), and the vectors the mass
     // matrices multiply; untouched (empty) for average acceleration.
     let hht = alpha > 0.0;
@@ -250,24 +281,22 @@ pub fn integrate_with(model: &Model, observers: &mut [&mut dyn Observer], path: 
     let (mut hqv, mut hqa) = (vec![0.0; nq], vec![0.0; nq]);
     let mut rq = vec![0.0; nq];
     let mut un = vec![0.0; n];
-    let (m_rows, c_rows) = (tr.m.to_rows(), tr.c.to_rows());
+    nm.history(&q, &qd, &qdd, &mut hqv, &mut hqa);
+    // M·(s·(h_a − α·E)) of the first step (E₀ = 0).
+    for i in 0..dim(n) {
+        xa[i] = s * ha[i];
+    }
+    let (m_sp, c_sp) = (tr.m.to_sparse(), tr.c.to_sparse());
     let cqq: Vec<f64> = (0..nq * nq).map(|e| sys.cij(e / nq.max(1), e % nq.max(1))).collect();
     for step in 1..=model.solver.steps {
         let t = step as f64 * dt;
         let front = front0 + v * t;
         wheel_points(model, front, &mut xs, &mut pts, &mut hints);
-        nm.history(&u, &ud, &udd, &mut hv, &mut ha);
-        nm.history(&q, &qd, &qdd, &mut hqv, &mut hqa);
-        if hht {
-            for i in 0..n {
-                xa[i] = s * (ha[i] - alpha * et[i]);
-            }
-            for j in 0..nw {
-                ewf[j] = alpha * s * sys.mw[j] * ew[j];
-            }
-            m_rows.mul2(&xa, damped.then_some((&c_rows, &hv[..])), &mut un);
-        } else {
-            m_rows.mul2(&ha, damped.then_some((&c_rows, &hv[..])), &mut un);
+        // r = M·h_a + C·h_v (h_a carrying the α history with HHT-α).
+        m_sp.mul(if hht { &xa } else { &ha }, &mut un);
+        c_sp.mul_add(&hv, &mut un);
+        for j in 0..dim(nw) {
+            ewf[j] = alpha * s * sys.mw[j] * ew[j];
         }
         for i in 0..nq {
             let xq = if hht { s * (hqa[i] - alpha * eq[i]) } else { hqa[i] };
@@ -276,9 +305,18 @@ pub fn integrate_with(model: &Model, observers: &mut [&mut dyn Observer], path: 
         let h = History { hv: &hv, ha: &ha, hqv: &hqv, hqa: &hqa, ew: &ewf };
         stepper.step(sys, &pts, d, &h, &rq, &mut un)?;
         std::mem::swap(&mut u, &mut un);
-        for i in 0..n {
-            ud[i] = nm.a1 * u[i] - hv[i];
-            udd[i] = nm.a0 * u[i] - ha[i];
+        // The wheels' accelerations first: the pass below overwrites the history terms.
+        for j in 0..dim(nw) {
+            ew[j] = -s * (wheel_acceleration(&pts[j], &u, &hv, &ha, &nm, vc) + alpha * ew[j]);
+        }
+        // ud, ü and the next step's history terms in one pass over the DOFs.
+        if hht {
+            nm.advance(&u, &mut ud, &mut hv, &mut ha, |i, udd, ha| {
+                et[i] = -s * (udd + alpha * et[i]);
+                xa[i] = s * (ha - alpha * et[i]);
+            });
+        } else {
+            nm.advance(&u, &mut ud, &mut hv, &mut ha, |_, _, _| {});
         }
         q.copy_from_slice(stepper.q());
         for i in 0..nq {
@@ -286,16 +324,11 @@ pub fn integrate_with(model: &Model, observers: &mut [&mut dyn Observer], path: 
             qdd[i] = nm.a0 * q[i] - hqa[i];
         }
         if hht {
-            for i in 0..n {
-                et[i] = -s * (udd[i] + alpha * et[i]);
-            }
             for i in 0..nq {
                 eq[i] = -s * (qdd[i] + alpha * eq[i]);
             }
-            for j in 0..nw {
-                ew[j] = -s * (wheel_acceleration(&pts[j], &u, &ud, &udd, vc) + alpha * ew[j]);
-            }
         }
+        nm.history(&q, &qd, &qdd, &mut hqv, &mut hqa);
         let force = stepper.force();
         if force.iter().any(|f| !f.is_finite()) || qdd.iter().any(|a| !a.is_finite()) {
             return Err(SolverError::Numerical {
