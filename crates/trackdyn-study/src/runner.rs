@@ -2,7 +2,9 @@
 //! part files, and writes `runs.parquet` when every run has a result.
 //!
 //! Each run is single-threaded and deterministic, so the table does not depend on the number
-//! of threads. A run that fails (invalid parameters, a numerical failure, a panic) becomes a
+//! of threads. The runs start longest first (their cost, steps × DOFs, is known once their
+//! models validate), each worker taking the next when it is free, so that the last runs to
+//! finish are short ones and no core waits long for the slowest. A run that fails (invalid parameters, a numerical failure, a panic) becomes a
 //! `failed` row with its message; the batch goes on. Completed runs are collected on the
 //! calling thread and flushed as a part file every `checkpoint_interval` (and at the end), so
 //! a kill at any moment loses only the runs in flight and those completed since the last
@@ -11,7 +13,7 @@
 
 use std::panic::AssertUnwindSafe;
 use std::path::PathBuf;
-use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::sync::mpsc;
 use std::time::{Duration, Instant};
 
@@ -133,6 +135,18 @@ pub fn execute(study: &Study, run: &Run) -> (Result<Results, String>, f64) {
     (r, t0.elapsed().as_secs_f64())
 }
 
+/// Estimated cost of a run [steps × DOFs]: its model is built and validated (a small part of
+/// a run); 0 for one that does not validate (it fails at once).
+pub fn cost(study: &Study, run: &Run) -> f64 {
+    std::panic::catch_unwind(AssertUnwindSafe(|| {
+        let model = study.model_of(run).ok()?.validate().ok()?;
+        Some(model.solver.steps as f64 * model.track.ndof as f64)
+    }))
+    .ok()
+    .flatten()
+    .unwrap_or(0.0)
+}
+
 /// Load the records of a directory's part files.
 pub fn load_parts(out: &OutDir) -> Result<Store, RunError> {
     let mut store = Store::new();
@@ -180,15 +194,22 @@ pub fn run_study(
         let pending = &pending;
         let abort = &abort;
         scope.spawn(move || {
-            pool.install(|| {
-                pending.par_iter().for_each_with(tx, |tx, &i| {
-                    if abort.load(Ordering::Relaxed) {
-                        return;
-                    }
+            // Longest first, then each worker takes the next run from a shared counter (a
+            // parallel iterator would split the list into contiguous halves instead).
+            let costs: Vec<f64> = pool.install(|| pending.par_iter().map(|&i| cost(study, &study.runs[i])).collect());
+            let mut order: Vec<usize> = (0..pending.len()).collect();
+            order.sort_by(|&a, &b| costs[b].total_cmp(&costs[a]));
+            let next = AtomicUsize::new(0);
+            pool.broadcast(|_| {
+                let tx = tx.clone();
+                while !abort.load(Ordering::Relaxed) {
+                    let Some(&k) = order.get(next.fetch_add(1, Ordering::Relaxed)) else { break };
+                    let i = pending[k];
                     let (r, wall) = execute(study, &study.runs[i]);
                     let _ = tx.send((i, r, wall));
-                });
+                }
             });
+            drop(tx);
         });
         let mut buffer: Vec<RunRecord> = Vec::new();
         let mut last_flush = Instant::now();
