@@ -4,11 +4,11 @@
 //! Each run is single-threaded and deterministic, so the table does not depend on the number
 //! of threads. The runs start longest first (their cost, steps × DOFs, is known once their
 //! models validate), each worker taking the next when it is free, so that the last runs to
-//! finish are short ones and no core waits long for the slowest. A run that fails (invalid parameters, a numerical failure, a panic) becomes a
-//! `failed` row with its message; the batch goes on. Completed runs are collected on the
-//! calling thread and flushed as a part file every `checkpoint_interval` (and at the end), so
-//! a kill at any moment loses only the runs in flight and those completed since the last
-//! flush. Rerunning resumes: runs with a record are skipped (failed ones are retried only with
+//! finish are short ones and no core waits long for the slowest. A run that fails (invalid
+//! parameters, a numerical failure, a panic) becomes a `failed` row with its message; the
+//! batch goes on. Completed runs are collected on the calling thread and flushed as a part
+//! file every `checkpoint_interval` (and at the end), so a kill at any moment loses only the
+//! runs in flight and those completed since the last flush. Rerunning resumes: runs with a record are skipped (failed ones are retried only with
 //! `retry_failed`).
 
 use std::panic::AssertUnwindSafe;
