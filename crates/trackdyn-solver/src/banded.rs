@@ -267,14 +267,21 @@ impl BandedLdlt {
         if n > b {
             fixed!(1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16);
         } else {
-            for i in (tail..n).rev() {
-                let col = &self.lt[i * w..(i + 1) * w];
-                let mut s = x[i] * self.dinv[i];
-                for k in (1..=n - 1 - i).rev() {
-                    s -= col[k] * x[i + k];
-                }
-                x[i] = s;
+            self.back_short_rows(x, tail);
+        }
+    }
+
+    /// D z = y, Lᵀ x = z for the rows `from..n` (backwards), whose bands are cut short by the
+    /// end of the matrix.
+    fn back_short_rows(&self, x: &mut [f64], from: usize) {
+        let (n, w) = (self.n, self.b + 1);
+        for i in (from..n).rev() {
+            let col = &self.lt[i * w..(i + 1) * w];
+            let mut s = x[i] * self.dinv[i];
+            for k in (1..=n - 1 - i).rev() {
+                s -= col[k] * x[i + k];
             }
+            x[i] = s;
         }
     }
 
@@ -378,14 +385,7 @@ fn interior_solve<const B: usize, const W: usize>(f: &BandedLdlt, x: &mut [f64])
         x[i] = s - row[1] * xs[B - 1];
     }
     let tail = n - B;
-    for i in (tail..n).rev() {
-        let col = &f.lt[i * W..(i + 1) * W];
-        let mut s = x[i] * f.dinv[i];
-        for k in (1..=n - 1 - i).rev() {
-            s -= col[k] * x[i + k];
-        }
-        x[i] = s;
-    }
+    f.back_short_rows(x, tail);
     for i in (0..tail).rev() {
         let col: &[f64; W] = f.lt[i * W..(i + 1) * W].try_into().expect("row width");
         let (head, rest) = x.split_at_mut(i + 1);

@@ -61,6 +61,13 @@ pub struct History<'a> {
     pub ew: &'a [f64],
 }
 
+impl History<'_> {
+    /// The HHT-α history force of wheel `j` [N] (0 when there is none).
+    pub fn wheel_force(&self, j: usize) -> f64 {
+        self.ew.get(j).copied().unwrap_or(0.0)
+    }
+}
+
 /// Reusable buffers of the coupled solve.
 #[derive(Debug, Default)]
 pub struct Workspace {
@@ -204,7 +211,7 @@ pub fn solve_step(
         let wj = train.w_index(j);
         let mj = train.mw[j] * d.inertia;
         ws.mat[row * ns + nq + a] += 1.0;
-        let mut r = train.fw[j] - mj * ws.ba[a] - hist.ew.get(j).copied().unwrap_or(0.0);
+        let mut r = train.fw[j] - mj * ws.ba[a] - hist.wheel_force(j);
         for b in 0..na {
             ws.mat[row * ns + nq + b] += mj * aa(a, b);
         }
@@ -250,7 +257,7 @@ pub fn solve_step(
     for j in 0..nw {
         if !points[j].active {
             let wj = train.w_index(j);
-            let mut f = train.fw[j] - hist.ew.get(j).copied().unwrap_or(0.0);
+            let mut f = train.fw[j] - hist.wheel_force(j);
             for l in 0..nq {
                 let qd = d.a1 * ws.q[l] - hist.hqv[l];
                 f -= train.kij(wj, l) * ws.q[l] + train.cij(wj, l) * qd;

@@ -83,7 +83,7 @@ pub fn solve_step(
         let wj = train.w_index(j);
         let (_, wa, _, ba) = kin[a];
         let mj = train.mw[j] * d.inertia;
-        let mut r = train.fw[j] + mj * ba - hist.ew.get(j).copied().unwrap_or(0.0);
+        let mut r = train.fw[j] + mj * ba - hist.wheel_force(j);
         // Coefficients of F_j's negative over u (per element DOF of each active wheel k).
         let mut over_u: Vec<(usize, f64)> = Vec::with_capacity(4 * active.len());
         for m in 0..4 {
@@ -166,7 +166,7 @@ pub fn solve_step(
     };
     for j in 0..nw {
         let wj = train.w_index(j);
-        let mut f = train.fw[j] - hist.ew.get(j).copied().unwrap_or(0.0);
+        let mut f = train.fw[j] - hist.wheel_force(j);
         for l in 0..nq {
             f -= train.kij(wj, l) * out.q[l] + train.cij(wj, l) * qd[l];
         }

@@ -319,16 +319,13 @@ pub fn integrate_with(model: &Model, observers: &mut [&mut dyn Observer], path: 
             nm.advance(&u, &mut ud, &mut hv, &mut ha, |_, _, _| {});
         }
         q.copy_from_slice(stepper.q());
-        for i in 0..nq {
-            qd[i] = nm.a1 * q[i] - hqv[i];
-            qdd[i] = nm.a0 * q[i] - hqa[i];
-        }
-        if hht {
-            for i in 0..nq {
-                eq[i] = -s * (qdd[i] + alpha * eq[i]);
+        // The bodies the same way; their accelerations are kept for the observers.
+        nm.advance(&q, &mut qd, &mut hqv, &mut hqa, |i, a, _| {
+            qdd[i] = a;
+            if hht {
+                eq[i] = -s * (a + alpha * eq[i]);
             }
-        }
-        nm.history(&q, &qd, &qdd, &mut hqv, &mut hqa);
+        });
         let force = stepper.force();
         if force.iter().any(|f| !f.is_finite()) || qdd.iter().any(|a| !a.is_finite()) {
             return Err(SolverError::Numerical {
