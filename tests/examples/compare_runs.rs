@@ -9,6 +9,9 @@
 //! The two tables must have the same fields (names, order, types, nullability and the `unit`
 //! metadata) and the same set of `run_id`s, and each run's row must be equal in every column
 //! but the ignored ones (`wall_time_s` always, since it measures the machine, not the model).
+//! An ignored column may be missing from either table, and `--ignore '*PART*'` ignores every
+//! column whose name contains PART: a table from a build that adds result columns compares
+//! with one from before (`--ignore '*rail_deflection_under_wheel*'`).
 //! Rows are matched by `run_id`, so that a difference is reported per run; the order of the
 //! rows must also be the same (`runs.parquet` is in expansion order, however the runs were
 //! split or scheduled). Exits 0 when equal, 1 with a list of the differences otherwise, 2 on a
@@ -82,6 +85,14 @@ fn read(path: &str) -> Result<Table, String> {
     Ok(Table { path: path.to_owned(), batches, rows, order })
 }
 
+/// A column is ignored when its name is one of `ignored`, or matches one written `*PART*`
+/// (contains PART).
+fn is_ignored(name: &str, ignored: &[String]) -> bool {
+    ignored.iter().any(|p| {
+        p == name || (p.len() > 2 && p.starts_with('*') && p.ends_with('*') && name.contains(&p[1..p.len() - 1]))
+    })
+}
+
 fn compare(a: &Table, b: &Table, ignored: &[String]) -> Vec<String> {
     let mut diffs = Vec::new();
     let (Some(first_a), Some(first_b)) = (a.batches.first(), b.batches.first()) else {
@@ -91,13 +102,20 @@ fn compare(a: &Table, b: &Table, ignored: &[String]) -> Vec<String> {
         return diffs;
     };
     let (schema_a, schema_b) = (first_a.schema(), first_b.schema());
-    if schema_a.fields() != schema_b.fields() {
+    // The compared fields: an ignored column may be missing from either table (a new column).
+    let kept = |s: &arrow_schema::Schema| -> Vec<(usize, arrow_schema::Field)> {
+        let fields = s.fields().iter().enumerate();
+        fields.filter(|(_, f)| !is_ignored(f.name(), ignored)).map(|(i, f)| (i, f.as_ref().clone())).collect()
+    };
+    let (fields_a, fields_b) = (kept(&schema_a), kept(&schema_b));
+    let only = |v: &[(usize, arrow_schema::Field)]| v.iter().map(|(_, f)| f.clone()).collect::<Vec<_>>();
+    if only(&fields_a) != only(&fields_b) {
         diffs.push(format!(
             "the fields differ:\n  {}: {:?}\n  {}: {:?}",
             a.path,
-            schema_a.fields(),
+            only(&fields_a),
             b.path,
-            schema_b.fields()
+            only(&fields_b)
         ));
         return diffs;
     }
@@ -114,12 +132,9 @@ fn compare(a: &Table, b: &Table, ignored: &[String]) -> Vec<String> {
     }
     for (id, &(ba, ra)) in &a.rows {
         let Some(&(bb, rb)) = b.rows.get(id) else { continue };
-        for (c, field) in schema_a.fields().iter().enumerate() {
-            if ignored.iter().any(|name| name == field.name()) {
-                continue;
-            }
-            let va = a.batches[ba].column(c).slice(ra, 1);
-            let vb = b.batches[bb].column(c).slice(rb, 1);
+        for ((c, field), (cb, _)) in fields_a.iter().zip(&fields_b) {
+            let va = a.batches[ba].column(*c).slice(ra, 1);
+            let vb = b.batches[bb].column(*cb).slice(rb, 1);
             if va.to_data() != vb.to_data() {
                 diffs.push(format!("run {id}, column {}: {va:?} vs {vb:?}", field.name()));
             }
@@ -160,7 +175,7 @@ fn main() -> ExitCode {
     if diffs.is_empty() {
         let compared = a.batches.first().map_or(0, |batch| {
             let fields = batch.schema_ref().fields().iter();
-            fields.filter(|f| !ignored.iter().any(|name| name == f.name())).count()
+            fields.filter(|f| !is_ignored(f.name(), &ignored)).count()
         });
         println!(
             "compare_runs: equal: {} runs, {compared} columns compared (ignored: {})",

@@ -16,8 +16,9 @@
 //! - **Interaction** ([`interaction`]): Yang & Yau's (1997) condensation of the Newmark-
 //!   discretised vehicle equations into the track, with the convective terms of the moving
 //!   contact point (on by default).
-//! - **Time integration** ([`simulate`]): Newmark-β average acceleration from static
-//!   equilibrium.
+//! - **Time integration** ([`integrator`], [`simulate`]): Newmark-β average acceleration (or
+//!   HHT-α) from static equilibrium; one step contract ([`step`]) for the fast and the
+//!   reference path.
 //! - **Results** ([`results`]): impact factor at a probe with R_s from the static influence
 //!   line, contact forces, sprung-mass acceleration, pad force, slab deflection, foundation
 //!   load, within an evaluation window that keeps the entry transient out.
@@ -43,6 +44,7 @@ pub mod banded;
 pub mod dense;
 pub mod element;
 mod error;
+pub mod integrator;
 pub mod interaction;
 mod model;
 pub mod observe;
@@ -51,6 +53,7 @@ pub mod reference;
 pub mod resonance;
 pub mod results;
 pub mod simulate;
+pub mod step;
 pub mod track;
 pub mod vehicle;
 

@@ -3,6 +3,8 @@
 //! special cases in the loop.
 
 use crate::Model;
+use crate::banded::BandedLdlt;
+use crate::results::{Results, Span, VehicleResult, WHEEL_MAXIMA, WheelMaxima, WheelResult};
 use crate::track::RailPoint;
 use crate::vehicle::{BodyRole, DofKind};
 
@@ -32,6 +34,9 @@ pub struct StepView<'a> {
 
 /// Something that watches the time integration.
 pub trait Observer {
+    /// Called once before the first step with the factored static stiffness K of the track
+    /// (for quantities that need the static response, like R_s).
+    fn start(&mut self, _model: &Model, _k: &BandedLdlt) {}
     /// Called once after the static initial state and after every committed step.
     fn observe(&mut self, model: &Model, s: &StepView<'_>);
 }
@@ -100,33 +105,45 @@ impl Extremes {
     }
 }
 
-/// Peak envelope of every reported quantity.
+/// Peak envelope of every reported quantity; [`Envelope::finish`] turns it into the
+/// [`Results`].
 pub struct Envelope {
-    pub(crate) probe: RailPoint,
-    pub(crate) probe_defl: Extremes,
-    pub(crate) wheel_window: Vec<Extremes>,
-    pub(crate) wheel_whole: Vec<Extremes>,
-    pub(crate) wheel_filtered: Vec<Extremes>,
+    probe: RailPoint,
+    /// R_s, set by [`Observer::start`].
+    probe_static: Option<f64>,
+    probe_defl: Extremes,
+    wheel_window: Vec<Extremes>,
+    wheel_whole: Vec<Extremes>,
+    wheel_filtered: Vec<Extremes>,
+    /// Per wheel, one per [`WHEEL_MAXIMA`] column.
+    wheel_maxima: Vec<Vec<Extremes>>,
     filters: Vec<Butterworth>,
-    pub(crate) sprung_window: Extremes,
-    pub(crate) sprung_whole: Extremes,
-    pub(crate) bogie_window: Extremes,
-    pub(crate) bogie_whole: Extremes,
+    sprung_window: Extremes,
+    sprung_whole: Extremes,
+    bogie_window: Extremes,
     /// Per vehicle: sprung-body (car body, sprung mass) acceleration in the window and over the
     /// whole passage, and bogie acceleration in the window.
-    pub(crate) vehicle_sprung_window: Vec<Extremes>,
-    pub(crate) vehicle_sprung_whole: Vec<Extremes>,
-    pub(crate) vehicle_bogie_window: Vec<Extremes>,
-    // (body dof, vehicle, is bogie, wheels locating the body)
-    bounce_dofs: Vec<(usize, usize, bool, Vec<usize>)>,
+    vehicle_sprung_window: Vec<Extremes>,
+    vehicle_sprung_whole: Vec<Extremes>,
+    vehicle_bogie_window: Vec<Extremes>,
+    bounce_dofs: Vec<BounceDof>,
     pads: Vec<(usize, Vec<(usize, f64)>)>,
     pad_kc: (f64, f64),
-    pub(crate) pad_force: Extremes,
+    pad_force: Extremes,
     slab_nodes: Vec<usize>,
-    pub(crate) slab_defl: Extremes,
+    slab_defl: Extremes,
     found_nodes: Vec<usize>,
     found_kc: (f64, f64),
-    pub(crate) found_load: Extremes,
+    found_load: Extremes,
+}
+
+/// A bounce DOF whose acceleration is reported.
+struct BounceDof {
+    dof: usize,
+    vehicle: usize,
+    is_bogie: bool,
+    /// The wheels whose mean position locates the body.
+    wheels: Vec<usize>,
 }
 
 impl Envelope {
@@ -166,7 +183,12 @@ impl Envelope {
             .iter()
             .enumerate()
             .filter(|(_, d)| d.kind == DofKind::Bounce)
-            .map(|(i, d)| (i, d.vehicle, d.role == BodyRole::Bogie, d.wheels.clone()))
+            .map(|(i, d)| BounceDof {
+                dof: i,
+                vehicle: d.vehicle,
+                is_bogie: d.role == BodyRole::Bogie,
+                wheels: d.wheels.clone(),
+            })
             .collect();
         let nv = sys.vehicles.len();
         let filters = match model.output.lowpass {
@@ -175,15 +197,16 @@ impl Envelope {
         };
         Envelope {
             probe: tr.rail_point(model.output.probe, 0).0,
+            probe_static: None,
             probe_defl: Extremes::default(),
             wheel_window: vec![Extremes::default(); nw],
             wheel_whole: vec![Extremes::default(); nw],
             wheel_filtered: vec![Extremes::default(); nw],
+            wheel_maxima: vec![vec![Extremes::default(); WHEEL_MAXIMA.len()]; nw],
             filters,
             sprung_window: Extremes::default(),
             sprung_whole: Extremes::default(),
             bogie_window: Extremes::default(),
-            bogie_whole: Extremes::default(),
             vehicle_sprung_window: vec![Extremes::default(); nv],
             vehicle_sprung_whole: vec![Extremes::default(); nv],
             vehicle_bogie_window: vec![Extremes::default(); nv],
@@ -198,44 +221,50 @@ impl Envelope {
             found_load: Extremes::default(),
         }
     }
-}
 
-impl Observer for Envelope {
-    fn observe(&mut self, model: &Model, s: &StepView<'_>) {
-        let (a, b) = model.output.window;
-        let inside = |x: f64| x >= a && x <= b;
-        self.probe_defl.push(self.probe.value(s.u));
+    fn observe_wheels(&mut self, inside: impl Fn(f64) -> bool, s: &StepView<'_>) {
         for (j, &f) in s.force.iter().enumerate() {
             self.wheel_whole[j].push(f);
             let filtered = self.filters.get_mut(j).map(|flt| flt.push(f));
-            if inside(s.wheel_x[j]) {
+            let within = inside(s.wheel_x[j]);
+            if within {
                 self.wheel_window[j].push(f);
                 if let Some(y) = filtered {
                     self.wheel_filtered[j].push(y);
                 }
             }
-        }
-        // Body accelerations, each while its body (the mean position of its wheels) is in
-        // the window.
-        for (d, v, is_bogie, wh) in &self.bounce_dofs {
-            let acc = s.qdd[*d];
-            let centre = wh.iter().map(|&j| s.wheel_x[j]).sum::<f64>() / wh.len() as f64;
-            let inside = inside(centre);
-            if *is_bogie {
-                self.bogie_whole.push(acc);
-                if inside {
-                    self.bogie_window.push(acc);
-                    self.vehicle_bogie_window[*v].push(acc);
-                }
-            } else {
-                self.sprung_whole.push(acc);
-                self.vehicle_sprung_whole[*v].push(acc);
-                if inside {
-                    self.sprung_window.push(acc);
-                    self.vehicle_sprung_window[*v].push(acc);
+            for (e, c) in self.wheel_maxima[j].iter_mut().zip(WHEEL_MAXIMA) {
+                if within || c.span == Span::Whole {
+                    e.push((c.sample)(s, j));
                 }
             }
         }
+    }
+
+    /// Body accelerations, each while its body (the mean position of its wheels) is in the
+    /// window.
+    fn observe_bodies(&mut self, inside: impl Fn(f64) -> bool, s: &StepView<'_>) {
+        for bd in &self.bounce_dofs {
+            let acc = s.qdd[bd.dof];
+            let centre = bd.wheels.iter().map(|&j| s.wheel_x[j]).sum::<f64>() / bd.wheels.len() as f64;
+            let inside = inside(centre);
+            if bd.is_bogie {
+                if inside {
+                    self.bogie_window.push(acc);
+                    self.vehicle_bogie_window[bd.vehicle].push(acc);
+                }
+            } else {
+                self.sprung_whole.push(acc);
+                self.vehicle_sprung_whole[bd.vehicle].push(acc);
+                if inside {
+                    self.sprung_window.push(acc);
+                    self.vehicle_sprung_window[bd.vehicle].push(acc);
+                }
+            }
+        }
+    }
+
+    fn observe_track(&mut self, s: &StepView<'_>) {
         let (kp, cp) = self.pad_kc;
         for (rw, comb) in &self.pads {
             let mut dw = s.u[*rw];
@@ -253,6 +282,136 @@ impl Observer for Envelope {
         for &d in &self.found_nodes {
             self.found_load.push(kf * s.u[d] + cf * s.ud[d]);
         }
+    }
+
+    /// Per-wheel results.
+    fn wheel_results(&self, model: &Model) -> Vec<WheelResult> {
+        let loads = &model.train.static_loads;
+        (0..model.train.system.nw)
+            .map(|j| {
+                let (w, wh, wf) = (self.wheel_window[j], self.wheel_whole[j], self.wheel_filtered[j]);
+                let maxima: Vec<f64> = self.wheel_maxima[j].iter().map(Extremes::max_or_nan).collect();
+                WheelResult {
+                    offset_m: model.train.system.wheel_offset[j],
+                    contact_force_static_n: loads[j],
+                    contact_force_max_n: w.max_or_nan(),
+                    contact_force_min_n: w.min_or_nan(),
+                    contact_force_increase: w.max_or_nan() / loads[j] - 1.0,
+                    contact_force_max_whole_n: wh.max_or_nan(),
+                    contact_force_max_filtered_n: wf.max_or_nan(),
+                    maxima: WheelMaxima::from_values(&maxima),
+                }
+            })
+            .collect()
+    }
+
+    /// Per-vehicle results.
+    fn vehicle_results(&self, model: &Model) -> Vec<VehicleResult> {
+        let vehicles = model.train.system.vehicles.iter().enumerate();
+        vehicles
+            .map(|(i, v)| VehicleResult {
+                kind: v.kind,
+                offset_m: v.offset,
+                sprung_acceleration_max_m_s2: self.vehicle_sprung_window[i].abs_max_or_nan(),
+                sprung_acceleration_max_whole_m_s2: self.vehicle_sprung_whole[i].abs_max_or_nan(),
+                bogie_acceleration_max_m_s2: self.vehicle_bogie_window[i].abs_max_or_nan(),
+            })
+            .collect()
+    }
+
+    /// The results of the run this envelope watched.
+    pub fn finish(&self, model: &Model) -> Results {
+        let rs = self.probe_static.unwrap_or(f64::NAN);
+        let rd = self.probe_defl.max_or_nan();
+        let loads = &model.train.static_loads;
+        let nw = model.train.system.nw;
+        let wheels = self.wheel_results(model);
+        let fold_max =
+            |f: &dyn Fn(&WheelResult) -> f64| wheels.iter().map(f).filter(|v| !v.is_nan()).fold(f64::NAN, f64::max);
+        let fold_min =
+            |f: &dyn Fn(&WheelResult) -> f64| wheels.iter().map(f).filter(|v| !v.is_nan()).fold(f64::NAN, f64::min);
+        let whole_min = self.wheel_whole.iter().map(|e| e.min_or_nan()).fold(f64::NAN, f64::min);
+        let whole_inc = (0..nw).map(|j| self.wheel_whole[j].max_or_nan() / loads[j] - 1.0).fold(f64::NAN, f64::max);
+        let filt_inc = (0..nw).map(|j| self.wheel_filtered[j].max_or_nan() / loads[j] - 1.0).fold(f64::NAN, f64::max);
+        let maxima: Vec<f64> = WHEEL_MAXIMA.iter().map(|c| fold_max(&|w| (c.get)(&w.maxima))).collect();
+        Results {
+            impact_factor: (rd - rs) / rs,
+            rail_deflection_max_m: rd,
+            rail_deflection_static_m: rs,
+            contact_force_max_n: fold_max(&|w| w.contact_force_max_n),
+            contact_force_min_n: fold_min(&|w| w.contact_force_min_n),
+            contact_force_static_n: loads.iter().copied().fold(f64::NAN, f64::max),
+            contact_force_increase: fold_max(&|w| w.contact_force_increase),
+            contact_force_max_whole_n: fold_max(&|w| w.contact_force_max_whole_n),
+            contact_force_min_whole_n: whole_min,
+            contact_force_increase_whole: whole_inc,
+            contact_force_max_filtered_n: fold_max(&|w| w.contact_force_max_filtered_n),
+            contact_force_increase_filtered: filt_inc,
+            loss_of_contact: whole_min < 0.0,
+            sprung_acceleration_max_m_s2: self.sprung_window.abs_max_or_nan(),
+            sprung_acceleration_max_whole_m_s2: self.sprung_whole.abs_max_or_nan(),
+            bogie_acceleration_max_m_s2: self.bogie_window.abs_max_or_nan(),
+            pad_force_max_n: self.pad_force.max_or_nan(),
+            slab_deflection_max_m: self.slab_defl.max_or_nan(),
+            foundation_load_max_n_m: self.found_load.max_or_nan(),
+            window_start_m: model.output.window.0,
+            window_end_m: model.output.window.1,
+            steps: model.solver.steps as u64,
+            dt_s: model.solver.dt,
+            spectral_radius: model.solver.spectral_radius,
+            dof: model.track.ndof as u64,
+            wheel_maxima: WheelMaxima::from_values(&maxima),
+            vehicles: self.vehicle_results(model),
+            wheels,
+        }
+    }
+}
+
+/// The static influence line y = K⁻¹Nₚᵀ of the probe deflection (Maxwell–Betti: the
+/// deflection at the probe under a unit load at x is N(x)·y), and R_s, its largest value
+/// under the static wheel loads over all train positions, sampled at 1/32 of the shortest
+/// element.
+fn static_probe_max(model: &Model, fac: &BandedLdlt) -> f64 {
+    let tr = &model.track;
+    let probe = tr.rail_point(model.output.probe, 0).0;
+    let mut y = vec![0.0; tr.ndof];
+    for k in 0..4 {
+        y[probe.dofs[k]] += probe.shape.n[k];
+    }
+    fac.solve_in_place(&mut y);
+    let sys = &model.train.system;
+    let loads = &model.train.static_loads;
+    let ds = tr.min_element_length() / 32.0;
+    let x0 = model.train.start_position;
+    let x1 = tr.length + sys.wheelbase_total();
+    let ns = ((x1 - x0) / ds).ceil() as usize;
+    let mut hints = vec![0usize; sys.nw];
+    let mut best = f64::NEG_INFINITY;
+    for i in 0..=ns {
+        let front = x0 + (x1 - x0) * i as f64 / ns as f64;
+        let mut w = 0.0;
+        for j in 0..sys.nw {
+            let (p, e) = tr.rail_point(front - sys.wheel_offset[j], hints[j]);
+            hints[j] = e;
+            w += loads[j] * p.value(&y);
+        }
+        best = best.max(w);
+    }
+    best
+}
+
+impl Observer for Envelope {
+    fn start(&mut self, model: &Model, k: &BandedLdlt) {
+        self.probe_static = Some(static_probe_max(model, k));
+    }
+
+    fn observe(&mut self, model: &Model, s: &StepView<'_>) {
+        let (a, b) = model.output.window;
+        let inside = |x: f64| x >= a && x <= b;
+        self.probe_defl.push(self.probe.value(s.u));
+        self.observe_wheels(inside, s);
+        self.observe_bodies(inside, s);
+        self.observe_track(s);
     }
 }
 

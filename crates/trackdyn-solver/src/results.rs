@@ -1,7 +1,15 @@
 //! Results of one run (report §4–5): plain data, with the column names and units the study
 //! runner writes to Parquet and `trackdyn simulate` prints.
+//!
+//! Every scalar column is declared once, in [`COLUMNS`] (name, unit, role, getter), or, for a
+//! quantity sampled under each wheel at every step and reduced to its maximum, in the
+//! [`wheel_maxima!`] list at the end of this file: one entry there gives the column, its
+//! per-wheel columns `wheel_{j}.NAME`, the field of [`WheelResult`] and [`Results`], and the
+//! sampling in the envelope ([`crate::observe::Envelope`]).
 
 use serde::Serialize;
+
+use crate::observe::StepView;
 
 /// Results of one wheel.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -21,6 +29,9 @@ pub struct WheelResult {
     pub contact_force_max_whole_n: f64,
     /// Largest low-pass filtered contact force in the window [N] (NaN without a filter).
     pub contact_force_max_filtered_n: f64,
+    /// This wheel's values of the [`WHEEL_MAXIMA`] columns.
+    #[serde(flatten)]
+    pub maxima: WheelMaxima,
 }
 
 /// Results of one vehicle of the assembled train (a consist gives one per car).
@@ -98,6 +109,8 @@ pub struct Results {
     pub spectral_radius: f64,
     /// Number of track DOFs.
     pub dof: u64,
+    /// The [`WHEEL_MAXIMA`] columns: the largest of the wheels' values.
+    pub wheel_maxima: WheelMaxima,
     /// Per-wheel results.
     pub wheels: Vec<WheelResult>,
     /// Per-vehicle results.
@@ -115,64 +128,107 @@ pub enum Value {
     Bool(bool),
 }
 
-/// One named result column: name (with unit suffix), unit, value.
+/// What a column says about a run.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Role {
+    /// A response of the model (a peak, a flag).
+    Result,
+    /// A setting the run was made with (evaluation window, time step, mesh size).
+    Setting,
+}
+
+/// One named result column: name (with unit suffix), unit, role, value.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Column {
     /// Column name, e.g. `contact_force_max_n`.
     pub name: &'static str,
     /// Unit, e.g. `N`; `1` for dimensionless.
     pub unit: &'static str,
+    /// Response or setting.
+    pub role: Role,
     /// The value.
     pub value: Value,
 }
 
+/// The declaration of one scalar column: name, unit, role and how to read it from [`Results`].
+#[derive(Debug, Clone, Copy)]
+pub struct ColumnDef {
+    /// Column name.
+    pub name: &'static str,
+    /// Unit; `1` for dimensionless.
+    pub unit: &'static str,
+    /// Response or setting.
+    pub role: Role,
+    /// Its value in a [`Results`].
+    pub get: fn(&Results) -> Value,
+}
+
+macro_rules! col {
+    ($name:ident, $unit:literal, $role:ident, $kind:ident) => {
+        ColumnDef { name: stringify!($name), unit: $unit, role: Role::$role, get: |r| Value::$kind(r.$name) }
+    };
+}
+
+/// The scalar columns of [`Results`] in their fixed order (the [`WHEEL_MAXIMA`] columns follow).
+pub const COLUMNS: &[ColumnDef] = &[
+    col!(impact_factor, "1", Result, F64),
+    col!(rail_deflection_max_m, "m", Result, F64),
+    col!(rail_deflection_static_m, "m", Result, F64),
+    col!(contact_force_max_n, "N", Result, F64),
+    col!(contact_force_min_n, "N", Result, F64),
+    col!(contact_force_static_n, "N", Result, F64),
+    col!(contact_force_increase, "1", Result, F64),
+    col!(contact_force_max_whole_n, "N", Result, F64),
+    col!(contact_force_min_whole_n, "N", Result, F64),
+    col!(contact_force_increase_whole, "1", Result, F64),
+    col!(contact_force_max_filtered_n, "N", Result, F64),
+    col!(contact_force_increase_filtered, "1", Result, F64),
+    col!(loss_of_contact, "1", Result, Bool),
+    col!(sprung_acceleration_max_m_s2, "m/s^2", Result, F64),
+    col!(sprung_acceleration_max_whole_m_s2, "m/s^2", Result, F64),
+    col!(bogie_acceleration_max_m_s2, "m/s^2", Result, F64),
+    col!(pad_force_max_n, "N", Result, F64),
+    col!(slab_deflection_max_m, "m", Result, F64),
+    col!(foundation_load_max_n_m, "N/m", Result, F64),
+    col!(window_start_m, "m", Setting, F64),
+    col!(window_end_m, "m", Setting, F64),
+    col!(steps, "1", Setting, U64),
+    col!(dt_s, "s", Setting, F64),
+    col!(spectral_radius, "1", Setting, F64),
+    col!(dof, "1", Setting, U64),
+];
+
 impl Results {
-    /// The scalar results as named columns, in a fixed order.
+    /// The scalar results as named columns, in a fixed order: [`COLUMNS`], then
+    /// [`WHEEL_MAXIMA`].
     pub fn columns(&self) -> Vec<Column> {
-        use Value::*;
-        let c = |name, unit, value| Column { name, unit, value };
-        vec![
-            c("impact_factor", "1", F64(self.impact_factor)),
-            c("rail_deflection_max_m", "m", F64(self.rail_deflection_max_m)),
-            c("rail_deflection_static_m", "m", F64(self.rail_deflection_static_m)),
-            c("contact_force_max_n", "N", F64(self.contact_force_max_n)),
-            c("contact_force_min_n", "N", F64(self.contact_force_min_n)),
-            c("contact_force_static_n", "N", F64(self.contact_force_static_n)),
-            c("contact_force_increase", "1", F64(self.contact_force_increase)),
-            c("contact_force_max_whole_n", "N", F64(self.contact_force_max_whole_n)),
-            c("contact_force_min_whole_n", "N", F64(self.contact_force_min_whole_n)),
-            c("contact_force_increase_whole", "1", F64(self.contact_force_increase_whole)),
-            c("contact_force_max_filtered_n", "N", F64(self.contact_force_max_filtered_n)),
-            c("contact_force_increase_filtered", "1", F64(self.contact_force_increase_filtered)),
-            c("loss_of_contact", "1", Bool(self.loss_of_contact)),
-            c("sprung_acceleration_max_m_s2", "m/s^2", F64(self.sprung_acceleration_max_m_s2)),
-            c("sprung_acceleration_max_whole_m_s2", "m/s^2", F64(self.sprung_acceleration_max_whole_m_s2)),
-            c("bogie_acceleration_max_m_s2", "m/s^2", F64(self.bogie_acceleration_max_m_s2)),
-            c("pad_force_max_n", "N", F64(self.pad_force_max_n)),
-            c("slab_deflection_max_m", "m", F64(self.slab_deflection_max_m)),
-            c("foundation_load_max_n_m", "N/m", F64(self.foundation_load_max_n_m)),
-            c("window_start_m", "m", F64(self.window_start_m)),
-            c("window_end_m", "m", F64(self.window_end_m)),
-            c("steps", "1", U64(self.steps)),
-            c("dt_s", "s", F64(self.dt_s)),
-            c("spectral_radius", "1", F64(self.spectral_radius)),
-            c("dof", "1", U64(self.dof)),
-        ]
+        let fixed = COLUMNS.iter().map(|c| Column { name: c.name, unit: c.unit, role: c.role, value: (c.get)(self) });
+        let maxima = WHEEL_MAXIMA.iter().map(|c| Column {
+            name: c.name,
+            unit: c.unit,
+            role: Role::Result,
+            value: Value::F64((c.get)(&self.wheel_maxima)),
+        });
+        fixed.chain(maxima).collect()
     }
 
     /// Per-wheel and per-vehicle results as named columns: `wheel_{j}.contact_force_max_n`
-    /// etc., then, for vehicles with bodies, `vehicle_{i}.sprung_acceleration_max_m_s2` (car
-    /// body or sprung mass; riding comfort) and, for vehicles with bogies,
-    /// `vehicle_{i}.bogie_acceleration_max_m_s2`. Their number depends on the train, so a table
-    /// over runs with different trains takes the union of the names.
+    /// etc. (and `wheel_{j}.NAME` of every [`WHEEL_MAXIMA`] column), then, for vehicles with
+    /// bodies, `vehicle_{i}.sprung_acceleration_max_m_s2` (car body or sprung mass; riding
+    /// comfort) and, for vehicles with bogies, `vehicle_{i}.bogie_acceleration_max_m_s2`. Their
+    /// number depends on the train, so a table over runs with different trains takes the union
+    /// of the names.
     pub fn extra_columns(&self) -> Vec<(String, &'static str, f64)> {
-        let mut v = Vec::with_capacity(self.wheels.len() * 5);
+        let mut v = Vec::with_capacity(self.wheels.len() * (5 + WHEEL_MAXIMA.len()));
         for (j, w) in self.wheels.iter().enumerate() {
             v.push((format!("wheel_{j}.contact_force_max_n"), "N", w.contact_force_max_n));
             v.push((format!("wheel_{j}.contact_force_min_n"), "N", w.contact_force_min_n));
             v.push((format!("wheel_{j}.contact_force_static_n"), "N", w.contact_force_static_n));
             v.push((format!("wheel_{j}.contact_force_increase"), "1", w.contact_force_increase));
             v.push((format!("wheel_{j}.contact_force_max_whole_n"), "N", w.contact_force_max_whole_n));
+            for c in WHEEL_MAXIMA {
+                v.push((format!("wheel_{j}.{}", c.name), c.unit, (c.get)(&w.maxima)));
+            }
         }
         for (i, r) in self.vehicles.iter().enumerate() {
             if matches!(r.kind, "sprung_mass" | "car") {
@@ -192,35 +248,72 @@ impl Results {
 
     /// Names and units of [`Results::columns`], without running anything.
     pub fn column_names() -> Vec<(&'static str, &'static str)> {
-        let empty = Results {
-            impact_factor: 0.0,
-            rail_deflection_max_m: 0.0,
-            rail_deflection_static_m: 0.0,
-            contact_force_max_n: 0.0,
-            contact_force_min_n: 0.0,
-            contact_force_static_n: 0.0,
-            contact_force_increase: 0.0,
-            contact_force_max_whole_n: 0.0,
-            contact_force_min_whole_n: 0.0,
-            contact_force_increase_whole: 0.0,
-            contact_force_max_filtered_n: 0.0,
-            contact_force_increase_filtered: 0.0,
-            loss_of_contact: false,
-            sprung_acceleration_max_m_s2: 0.0,
-            sprung_acceleration_max_whole_m_s2: 0.0,
-            bogie_acceleration_max_m_s2: 0.0,
-            pad_force_max_n: 0.0,
-            slab_deflection_max_m: 0.0,
-            foundation_load_max_n_m: 0.0,
-            window_start_m: 0.0,
-            window_end_m: 0.0,
-            steps: 0,
-            dt_s: 0.0,
-            spectral_radius: 1.0,
-            dof: 0,
-            wheels: vec![],
-            vehicles: vec![],
-        };
-        empty.columns().into_iter().map(|c| (c.name, c.unit)).collect()
+        let fixed = COLUMNS.iter().map(|c| (c.name, c.unit));
+        fixed.chain(WHEEL_MAXIMA.iter().map(|c| (c.name, c.unit))).collect()
     }
+}
+
+/// Where along the passage a wheel maximum is taken.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Span {
+    /// While the wheel is in the evaluation window.
+    Window,
+    /// Over the whole passage, the transients of entering and leaving the meshed track
+    /// included.
+    Whole,
+}
+
+/// The declaration of one wheel-maximum column (made by [`wheel_maxima!`]).
+#[derive(Debug, Clone, Copy)]
+pub struct WheelMaximumDef {
+    /// Column name.
+    pub name: &'static str,
+    /// Unit.
+    pub unit: &'static str,
+    /// Where the maximum is taken.
+    pub span: Span,
+    /// The sampled quantity of wheel `j` at a committed step.
+    pub sample: fn(&StepView<'_>, usize) -> f64,
+    /// Its value in a [`WheelMaxima`].
+    pub get: fn(&WheelMaxima) -> f64,
+}
+
+/// Declares the wheel-maximum columns: the [`WheelMaxima`] struct (one `f64` field per
+/// column) and the [`WHEEL_MAXIMA`] table the envelope samples and the columns are read from.
+macro_rules! wheel_maxima {
+    ($( $(#[doc = $doc:literal])* $name:ident [$unit:literal, $span:ident] = $sample:expr; )*) => {
+        /// Per-wheel maxima sampled at every step (per wheel in [`WheelResult`], and the
+        /// largest over the wheels in [`Results`]); NaN when never sampled.
+        #[derive(Debug, Clone, PartialEq, Serialize)]
+        pub struct WheelMaxima {
+            $( $(#[doc = $doc])* pub $name: f64, )*
+        }
+
+        impl WheelMaxima {
+            /// From the values in [`WHEEL_MAXIMA`] order (missing ones NaN).
+            pub fn from_values(v: &[f64]) -> Self {
+                let mut it = v.iter().copied();
+                WheelMaxima { $( $name: it.next().unwrap_or(f64::NAN), )* }
+            }
+        }
+
+        /// The wheel-maximum columns, in their order.
+        pub const WHEEL_MAXIMA: &[WheelMaximumDef] = &[
+            $( WheelMaximumDef {
+                name: stringify!($name),
+                unit: $unit,
+                span: Span::$span,
+                sample: $sample,
+                get: |m| m.$name,
+            }, )*
+        ];
+    };
+}
+
+wheel_maxima! {
+    /// Largest rail deflection under the wheel while it is in the evaluation window [m]
+    /// (positive downward): the moving-load deflection to compare with a Winkler-beam solution.
+    rail_deflection_under_wheel_max_m ["m", Window] = |s, j| s.points[j].value(s.u);
+    /// Largest rail deflection under the wheel over the whole passage [m].
+    rail_deflection_under_wheel_max_whole_m ["m", Whole] = |s, j| s.points[j].value(s.u);
 }

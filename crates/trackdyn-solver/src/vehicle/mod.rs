@@ -20,6 +20,7 @@ pub mod hslm;
 use crate::SolverError;
 use crate::dense::DenseLu;
 use crate::error::Checker;
+use crate::integrator::{Integrator, Motion};
 use crate::params::{TrainParams, VehicleParams};
 
 /// What a body DOF describes.
@@ -154,6 +155,25 @@ impl TrainSystem {
                 self.fw[j] - (0..nq).map(|l| self.kij(wi, l) * q[l]).sum::<f64>()
             })
             .collect())
+    }
+
+    /// The bodies' right-hand side of a step, r_q = F_q + M_qq·x_a + C_qq·h_qv, with x_a the
+    /// bodies' inertia history (h_qa, or with HHT-α s·(h_qa − α·E)) and h_qv their velocity
+    /// history ([`crate::integrator::Motion`]).
+    pub fn body_rhs(&self, bodies: &Motion, rq: &mut [f64]) {
+        let (xq, hqv) = (bodies.inertia_history(), bodies.hv());
+        let nq = self.nq;
+        for i in 0..nq {
+            rq[i] = self.fq[i] + self.mq[i] * xq[i] + (0..nq).map(|l| self.cij(i, l) * hqv[l]).sum::<f64>();
+        }
+    }
+
+    /// The wheels' HHT-α history forces α·s·m_j·E_j [N] from their histories `e` (nothing for
+    /// average acceleration, where `e` is empty).
+    pub fn wheel_history_forces(&self, int: &Integrator, e: &[f64], out: &mut [f64]) {
+        for j in 0..e.len() {
+            out[j] = int.alpha * int.inertia * self.mw[j] * e[j];
+        }
     }
 
     /// The body DOFs' stiffness K_qq with the wheels held (a rigid track), row-major nq × nq.
