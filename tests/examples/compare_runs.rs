@@ -32,7 +32,7 @@ use std::process::ExitCode;
 use arrow_array::{Array, LargeStringArray, RecordBatch, StringArray, UInt64Array};
 use parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder;
 
-/// The column that identifies a run in `runs.parquet` (DESIGN.md §3).
+/// The column that identifies a run in `runs.parquet` (docs/architecture.md, "Data flow").
 const RUN_ID: &str = "run_id";
 /// Columns never compared: they measure the machine, not the model.
 const ALWAYS_IGNORED: &[&str] = &["wall_time_s"];

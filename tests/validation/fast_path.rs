@@ -19,9 +19,7 @@ fn report_model(overrides: &[(&str, Value)], steps: usize) -> Model {
         }
         *cur = x.clone();
     }
-    let mut m = ModelParams::from_json_value(&v).unwrap().validate().unwrap();
-    m.solver.steps = m.solver.steps.min(steps);
-    m
+    ModelParams::from_json_value(&v).unwrap().validate().unwrap().with_steps_at_most(steps)
 }
 
 /// Every history column (probe deflection, contact forces, body accelerations) agrees to 1e-9

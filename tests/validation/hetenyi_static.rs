@@ -33,10 +33,10 @@ fn winkler_rail(length: f64, h: f64, ends: &str) -> trackdyn_solver::Model {
 fn hetenyi_point_load_on_winkler_rail() {
     let m = winkler_rail(40.0, 0.05, "semi_infinite");
     let x0 = 20.0;
-    let u = m.track.static_response(&[(x0, P)]).unwrap();
+    let u = m.track().static_response(&[(x0, P)]).unwrap();
     let w0 = hetenyi(0.0);
     for dx in [0.0, 0.3, 0.71, 1.5, 2.2, 3.0, 5.0] {
-        let w = m.track.rail_deflection(&u, x0 + dx);
+        let w = m.track().rail_deflection(&u, x0 + dx);
         assert!((w - hetenyi(dx)).abs() < 1e-4 * w0, "x = {dx}: {w} vs {}", hetenyi(dx));
     }
 }
@@ -49,13 +49,13 @@ fn short_mesh_with_semi_infinite_ends_reproduces_infinite_beam() {
     let si = winkler_rail(6.0, 0.05, "semi_infinite");
     let free = winkler_rail(6.0, 0.05, "free");
     let x0 = 1.0;
-    let (us, uf) = (si.track.static_response(&[(x0, P)]).unwrap(), free.track.static_response(&[(x0, P)]).unwrap());
+    let (us, uf) = (si.track().static_response(&[(x0, P)]).unwrap(), free.track().static_response(&[(x0, P)]).unwrap());
     let w0 = hetenyi(0.0);
     for x in [0.0, 0.5, 1.0, 2.0, 6.0] {
-        let w = si.track.rail_deflection(&us, x);
+        let w = si.track().rail_deflection(&us, x);
         assert!((w - hetenyi(x - x0)).abs() < 1e-4 * w0, "x = {x}: {w} vs {}", hetenyi(x - x0));
     }
-    let wf = free.track.rail_deflection(&uf, 0.0);
+    let wf = free.track().rail_deflection(&uf, 0.0);
     assert!(rel(wf, hetenyi(-x0)) > 0.2, "free end should differ: {wf} vs {}", hetenyi(-x0));
 }
 
@@ -73,8 +73,8 @@ fn discrete_pads_converge_to_smeared_foundation() {
             "train": {"speed": 10.0, "vehicles": [{"type": "moving_force", "load": P}]}
         }));
         // The default layout puts L/2 half-way between two pads.
-        let u = m.track.static_response(&[(20.0, P)]).unwrap();
-        errs.push(rel(m.track.rail_deflection(&u, 20.0), hetenyi(0.0)));
+        let u = m.track().static_response(&[(20.0, P)]).unwrap();
+        errs.push(rel(m.track().rail_deflection(&u, 20.0), hetenyi(0.0)));
     }
     for w in errs.windows(2) {
         assert!(w[1] < w[0], "errors must fall with spacing: {errs:?}");

@@ -79,7 +79,7 @@ fn slow_train_entering_and_leaving_is_quasi_static() {
     let out = simulate::run(&m, true).unwrap();
     let r = &out.results;
     let h = out.history.unwrap();
-    let loads = &m.train.static_loads;
+    let loads = m.train().static_loads();
     assert_eq!(loads.len(), 8);
     for (j, &p) in loads.iter().enumerate() {
         let f = column(&h, &format!("contact_force_wheel_{j}_n"));
@@ -94,16 +94,16 @@ fn slow_train_entering_and_leaving_is_quasi_static() {
     assert_eq!(r.vehicles.len(), 2);
     assert!(r.vehicles.iter().all(|v| v.kind == "car" && v.sprung_acceleration_max_m_s2.is_finite()));
     // R_s against direct static solves of the whole train.
-    let probe = m.output.probe;
-    let offsets = &m.train.system.wheel_offset;
+    let probe = m.output().probe();
+    let offsets = &m.train().system().wheel_offset;
     let mut best = f64::NEG_INFINITY;
     let train_len = offsets.iter().fold(0.0f64, |a, &b| a.max(b));
     let n = ((track + train_len) / 0.02).ceil() as usize;
     for i in 0..=n {
         let front = i as f64 * 0.02;
         let loads: Vec<(f64, f64)> = offsets.iter().zip(loads).map(|(o, p)| (front - o, *p)).collect();
-        let u = m.track.static_response(&loads).unwrap();
-        best = best.max(m.track.rail_deflection(&u, probe));
+        let u = m.track().static_response(&loads).unwrap();
+        best = best.max(m.track().rail_deflection(&u, probe));
     }
     let rs = r.rail_deflection_static_m;
     assert!(best <= rs * (1.0 + 1e-5) && best >= rs * (1.0 - 5e-4), "R_s {rs} vs direct statics {best}");

@@ -59,8 +59,8 @@ struct Energy<'a> {
 impl Observer for Energy<'_> {
     fn observe(&mut self, _m: &Model, s: &StepView<'_>) {
         if s.front > L + 1e-9 {
-            let tr = &self.model.track;
-            self.after_exit.push(0.5 * tr.m.quadratic(s.ud) + 0.5 * tr.k.quadratic(s.u));
+            let tr = self.model.track();
+            self.after_exit.push(0.5 * tr.m().quadratic(s.ud) + 0.5 * tr.k().quadratic(s.u));
         }
     }
 }

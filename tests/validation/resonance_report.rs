@@ -38,18 +38,19 @@ fn resonance_speeds_match_the_report() {
 #[test]
 fn static_wheel_deflection_matches_two_layer_estimate() {
     let m = study_model("model-continuous-slab.json");
-    let p = m.train.static_loads[0];
-    let tr = &m.track;
-    let (kp, _, sp) = tr.pad_props.unwrap();
+    let p = m.train().static_loads()[0];
+    let tr = m.track();
+    let pads = tr.pad_props().unwrap();
+    let (kp, sp) = (pads.stiffness, pads.spacing);
     let k_f = kp / sp;
-    let lambda = (k_f / (4.0 * tr.rail.ei)).powf(0.25);
-    let slab = tr.slab.as_ref().unwrap();
-    let (k_ca, _) = tr.foundation.unwrap();
+    let lambda = (k_f / (4.0 * tr.rail().ei)).powf(0.25);
+    let slab = tr.slab().unwrap();
+    let k_ca = tr.foundation().unwrap().stiffness;
     let lambda_s = (k_ca / (4.0 * slab.ei)).powf(0.25);
     let estimate = p * lambda / (2.0 * k_f) + p * lambda_s / (2.0 * k_ca);
 
     // The wheel at midspan, which is midway between two pads.
-    let x = 0.5 * tr.length;
+    let x = 0.5 * tr.length();
     let u = tr.static_response(&[(x, p)]).unwrap();
     let w = tr.rail_deflection(&u, x);
     assert!(rel(w, estimate) < 0.03, "FE {w:.4e} m, estimate {estimate:.4e} m, {:.2}%", 100.0 * rel(w, estimate));
@@ -59,12 +60,11 @@ fn static_wheel_deflection_matches_two_layer_estimate() {
 /// wheel: with one wheel it is the static deflection at the probe with the wheel at the probe.
 #[test]
 fn static_reference_of_impact_factor_is_the_influence_line_peak() {
-    let mut m = study_model("model-continuous-slab.json");
-    m.solver.steps = m.solver.steps.min(50); // only R_s is checked; skip most of the passage
+    let m = study_model("model-continuous-slab.json").with_steps_at_most(50); // only R_s is checked; skip most of the passage
     let out = trackdyn_solver::simulate::run(&m, false).unwrap();
-    let p = m.train.static_loads[0];
-    let x = m.output.probe;
-    let direct = m.track.rail_deflection(&m.track.static_response(&[(x, p)]).unwrap(), x);
+    let p = m.train().static_loads()[0];
+    let x = m.output().probe();
+    let direct = m.track().rail_deflection(&m.track().static_response(&[(x, p)]).unwrap(), x);
     let rs = out.results.rail_deflection_static_m;
     // Sampling of the influence line at h/32 around its peak: the peak's curvature gives an error
     // below (h/64)²·w''/w ≈ 1e-5 relative.

@@ -1,5 +1,5 @@
-//! The automatic time-step rule (DESIGN §1: dt = min(h/(V·n_e), 1/(n_p·f_max)), n_e = 4 steps per
-//! element, n_p = 80 steps per period of the highest frequency of interest) keeps the peaks of
+//! The automatic time-step rule (docs/architecture.md, "Time-step rule":
+//! dt = min(h/(V·n_e), 1/(n_p·f_max)), n_e = 4 steps per element, n_p = 80 steps per period of the highest frequency of interest) keeps the peaks of
 //! the report's example within 1% of a run at dt/4, at the first and second resonance estimates
 //! and at a high speed where the pad-passing frequency V/L_spr sets f_max.
 
@@ -12,7 +12,7 @@ fn run(speed: f64, refine: f64) -> Results {
     let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../studies/seed-report/model.json");
     let mut v: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap();
     v["train"]["speed"] = speed.into();
-    let auto = ModelParams::from_json_value(&v).unwrap().validate().unwrap().solver.dt;
+    let auto = ModelParams::from_json_value(&v).unwrap().validate().unwrap().solver().dt();
     if refine > 1.0 {
         v["solver"]["time_step"] = (auto / refine).into();
     }
@@ -22,7 +22,7 @@ fn run(speed: f64, refine: f64) -> Results {
 
 /// The peaks that the study tables report: the dynamic rail deflection R_d and the contact-force
 /// maximum and minimum in the evaluation window, within 1%: the accuracy the performance
-/// targets are stated at (DESIGN §5: "settings converged to 1% in the peaks"). The sprung-mass
+/// targets are stated at (issue 5: "settings converged to 1% in the peaks"). The sprung-mass
 /// acceleration (~0.1 m/s², riding comfort) is carried by the 60–200 Hz pad-passing ripple that
 /// the suspension damper transmits and converges slowest: measured 0.85%, 1.3% and 0.8% off at
 /// 37, 74 and 120 m/s against dt/4 (3.2%, 3.3% and 1.2% with 40 steps per period), so it is held

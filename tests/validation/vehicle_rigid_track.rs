@@ -32,7 +32,7 @@ const MW: f64 = 1780.0;
 const SPACING: f64 = 17.5;
 
 fn system(vehicles: serde_json::Value) -> TrainSystem {
-    model(json!({"track": short_track(10.0), "train": {"speed": 30.0, "vehicles": vehicles}})).train.system
+    model(json!({"track": short_track(10.0), "train": {"speed": 30.0, "vehicles": vehicles}})).train().system().clone()
 }
 
 fn bogie_json() -> serde_json::Value {
@@ -93,12 +93,13 @@ fn car_bounce_and_pitch_frequencies() {
 #[test]
 fn static_wheel_loads_sum_to_the_weight_and_follow_the_lever_rule() {
     let e = 1.2; // centre of mass 1.2 m ahead of the midpoint between the bogies
-    let t = model(json!({"track": short_track(10.0), "train": {"speed": 30.0, "vehicles": [car_json(e)]}})).train;
-    let loads = &t.static_loads;
+    let t =
+        model(json!({"track": short_track(10.0), "train": {"speed": 30.0, "vehicles": [car_json(e)]}})).train().clone();
+    let loads = t.static_loads();
     let weight = (MC + 2.0 * MB + 4.0 * MW) * G;
     let sum: f64 = loads.iter().sum();
     assert!((sum - weight).abs() <= 1e-10 * weight, "sum {sum} vs weight {weight}");
-    assert!((t.system.weight() - weight).abs() <= 1e-10 * weight);
+    assert!((t.system().weight() - weight).abs() <= 1e-10 * weight);
     // Lever rule: the leading bogie carries M_c g (1/2 + e/s), each of its wheels half of it
     // plus half the bogie and its own wheelset.
     let front = (MC * G * (0.5 + e / SPACING) + MB * G) / 2.0 + MW * G;
@@ -109,7 +110,7 @@ fn static_wheel_loads_sum_to_the_weight_and_follow_the_lever_rule() {
     // Wheel offsets: leading bogie centre at the front overhang, the other 17.5 m behind.
     let want_x = [3.75 - 1.25, 3.75 + 1.25, 21.25 - 1.25, 21.25 + 1.25];
     for (j, x) in want_x.iter().enumerate() {
-        assert!((t.system.wheel_offset[j] - x).abs() < 1e-12);
+        assert!((t.system().wheel_offset[j] - x).abs() < 1e-12);
     }
 }
 
@@ -119,12 +120,12 @@ fn bogie_static_load_splits_equally() {
     b["type"] = json!("bogie");
     b["load"] = json!(2.0e5);
     b["offset"] = json!(1.0);
-    let t = model(json!({"track": short_track(10.0), "train": {"speed": 30.0, "vehicles": [b]}})).train;
+    let t = model(json!({"track": short_track(10.0), "train": {"speed": 30.0, "vehicles": [b]}})).train().clone();
     let want = (2.0e5 + MB * G) / 2.0 + MW * G;
-    for &f in &t.static_loads {
+    for &f in t.static_loads() {
         assert!((f - want).abs() <= 1e-10 * want, "{f} vs {want}");
     }
-    assert_eq!(t.system.wheel_offset, vec![1.0, 1.0 + LB]);
+    assert_eq!(t.system().wheel_offset, vec![1.0, 1.0 + LB]);
 }
 
 #[test]

@@ -1,6 +1,7 @@
 //! End-to-end tests of `trackdyn plot` and `trackdyn plot-history`: the binary is run on small
-//! Parquet fixtures written here (the runs.parquet layout of DESIGN §3, and histories through
-//! `trackdyn_study::history::write_history`), and its images are decoded (PNG) or parsed (SVG).
+//! Parquet fixtures written here (the runs.parquet layout of docs/architecture.md, "Data
+//! flow", and histories through `trackdyn_study::history::write_history`), and its images are
+//! decoded (PNG) or parsed (SVG).
 //!
 //! Conventions of the figure module the checks rely on (`src/plot/figure.rs`): each series is
 //! one `<polyline>` of stroke width 2 holding all its points; nothing else is that wide; the
@@ -51,8 +52,8 @@ struct Row {
     ok: bool,
 }
 
-/// Write a runs.parquet as `trackdyn run` does (DESIGN §3): run_id, status, error, swept
-/// parameters by dotted path, results; `unit` in every field's metadata; optionally the study
+/// Write a runs.parquet as `trackdyn run` does (docs/architecture.md, "Data flow"): run_id,
+/// status, error, swept parameters by dotted path, results; `unit` in every field's metadata; optionally the study
 /// in the key-value metadata. Result values are a made-up smooth function of the inputs; a
 /// failed run has nulls for its results.
 fn write_runs(path: &Path, rows: &[Row], study: Option<&serde_json::Value>) {
@@ -198,8 +199,8 @@ fn plot_svg_has_one_series_per_group_with_the_ok_points_labelled_axes_and_resona
     assert!(has("impact_factor [-]"), "y label, dimensionless: {texts:?}");
     assert!(has("track.pads.stiffness = 1.177e8 N/m") && has("track.pads.stiffness = 2e8 N/m"), "legend: {texts:?}");
     assert!(has("impact_factor vs train.speed"), "title: {texts:?}");
-    // Resonance speeds of the report's eq. 5–7 for each pad stiffness: DESIGN §1 gives 37.17,
-    // 74.33, 111.50 m/s for the report's 1.177e8 N/m; the stiffer pads get their own (higher)
+    // Resonance speeds of the report's eq. 5–7 for each pad stiffness: docs/architecture.md
+    // ("Loaded-track resonance") gives 37.17, 74.33, 111.50 m/s for the report's 1.177e8 N/m; the stiffer pads get their own (higher)
     // speeds, labelled with their group.
     assert!(has("n=1: 37.2 m/s") && has("n=2: 74.3 m/s") && has("n=3: 111.5 m/s"), "{texts:?}");
     let marker_labels = texts.iter().filter(|t| t.starts_with("n=")).count();

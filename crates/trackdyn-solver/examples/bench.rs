@@ -15,8 +15,7 @@ fn build(v: &Value) -> Model {
 
 /// Wall time of a run of `steps` steps [s].
 fn wall(m: &Model, path: SolvePath, steps: usize) -> f64 {
-    let mut m = m.clone();
-    m.solver.steps = steps;
+    let m = m.with_steps_at_most(steps);
     let t0 = Instant::now();
     run_with(&m, false, path).expect("run");
     t0.elapsed().as_secs_f64()
@@ -26,7 +25,7 @@ fn wall(m: &Model, path: SolvePath, steps: usize) -> f64 {
 /// and one of `steps / 2` steps, so that the set-up (factorisation, static start, the
 /// influence line for R_s) cancels out.
 fn per_step(m: &Model, path: SolvePath, steps: usize, repeats: usize) -> f64 {
-    let steps = steps.min(m.solver.steps).max(2);
+    let steps = steps.min(m.solver().steps()).max(2);
     let mut t: Vec<f64> = (0..repeats)
         .map(|_| (wall(m, path, steps) - wall(m, path, steps / 2)) / (steps - steps / 2) as f64 * 1e6)
         .collect();
@@ -46,14 +45,16 @@ fn main() {
     let refr = per_step(&m, SolvePath::Reference, 300, 3);
     println!(
         "| report model, 37 m/s (whole run) | {} | {} | {} | {fast:.2} | {refr:.0} (300 steps) |",
-        m.track.ndof, m.train.system.nw, m.solver.steps
+        m.track().ndof(),
+        m.train().system().nw,
+        m.solver().steps()
     );
     for len in [80.0, 320.0, 1280.0] {
         let mut v = base.clone();
         v["track"]["length"] = json!(len);
         let m = build(&v);
         let f = per_step(&m, SolvePath::Fast, 4000, repeats);
-        println!("| length {len} m | {} | {} | 4000 | {f:.2} | |", m.track.ndof, m.train.system.nw);
+        println!("| length {len} m | {} | {} | 4000 | {f:.2} | |", m.track().ndof(), m.train().system().nw);
     }
     for nw in [1usize, 4, 32] {
         let mut v = base.clone();
@@ -70,6 +71,6 @@ fn main() {
         v["train"]["start_position"] = json!(2.5 * nw as f64);
         let m = build(&v);
         let f = per_step(&m, SolvePath::Fast, 4000, repeats);
-        println!("| 320 m, {nw} wheels 2.5 m apart | {} | {nw} | 4000 | {f:.2} | |", m.track.ndof);
+        println!("| 320 m, {nw} wheels 2.5 m apart | {} | {nw} | 4000 | {f:.2} | |", m.track().ndof());
     }
 }

@@ -57,6 +57,12 @@ impl SolverError {
     }
 }
 
+/// A number as an error message shows it: `1e-300`, `4.2e305`, not hundreds of digits
+/// (plain notation between 1e-4 and 1e15).
+pub(crate) fn compact(v: f64) -> String {
+    if v != 0.0 && v.is_finite() && !(1e-4..1e15).contains(&v.abs()) { format!("{v:e}") } else { format!("{v}") }
+}
+
 /// Collects invalid fields during validation so that all of them are reported at once.
 #[derive(Debug, Default)]
 pub(crate) struct Checker {

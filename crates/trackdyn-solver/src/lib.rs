@@ -46,6 +46,7 @@ pub mod element;
 mod error;
 pub mod integrator;
 pub mod interaction;
+pub mod mesh;
 mod model;
 pub mod observe;
 pub mod params;
@@ -58,6 +59,6 @@ pub mod track;
 pub mod vehicle;
 
 pub use error::{InvalidField, SolverError};
-pub use model::{MAX_STEPS, Model, Output, Solver};
+pub use model::{MAX_STEPS, MIN_TIME_STEP, Model, Output, Solver};
 pub use params::ModelParams;
 pub use results::{Column, Results, Value, VehicleResult, WheelResult};

@@ -1,7 +1,7 @@
 //! The validated model: track, train, resolved time step and output settings.
 
 use crate::SolverError;
-use crate::error::Checker;
+use crate::error::{Checker, compact};
 use crate::params::ModelParams;
 use crate::resonance::Resonance;
 use crate::track::Track;
@@ -17,50 +17,243 @@ pub const MULTI_WHEEL_SPECTRAL_RADIUS: f64 = 0.9;
 /// Most time steps one run may take.
 pub const MAX_STEPS: usize = 20_000_000;
 
+/// Shortest time step a run may take [s]: a run of [`MAX_STEPS`] steps of 1e-12 s covers
+/// 2e-5 s, no train passage, and below it Newmark's a₀ = 4/dt² grows towards overflow.
+pub const MIN_TIME_STEP: f64 = 1e-12;
+
 /// Resolved time-integration settings.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Solver {
+    pub(crate) dt: f64,
+    pub(crate) steps: usize,
+    pub(crate) convective: bool,
+    pub(crate) alpha: f64,
+    pub(crate) spectral_radius: f64,
+    pub(crate) f_max: f64,
+}
+
+impl Solver {
     /// Time step [s].
-    pub dt: f64,
+    pub fn dt(&self) -> f64 {
+        self.dt
+    }
     /// Number of steps.
-    pub steps: usize,
+    pub fn steps(&self) -> usize {
+        self.steps
+    }
     /// Convective terms of the moving contact on.
-    pub convective: bool,
+    pub fn convective(&self) -> bool {
+        self.convective
+    }
     /// HHT-α parameter α = (1 − ρ∞)/(1 + ρ∞) [-], in [0, 1/3]; 0 is Newmark's average
     /// acceleration.
-    pub alpha: f64,
-    /// The high-frequency spectral radius ρ∞ it comes from [-].
-    pub spectral_radius: f64,
+    pub fn alpha(&self) -> f64 {
+        self.alpha
+    }
+    /// The high-frequency spectral radius ρ∞ α comes from [-].
+    pub fn spectral_radius(&self) -> f64 {
+        self.spectral_radius
+    }
     /// Highest frequency the automatic rule resolves [Hz] (loaded-track or pad-passing).
-    pub f_max: f64,
+    pub fn f_max(&self) -> f64 {
+        self.f_max
+    }
 }
 
 /// Resolved output settings.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Output {
-    /// Probe position [m].
-    pub probe: f64,
-    /// Evaluation window [m].
-    pub window: (f64, f64),
-    /// Contact-force low-pass cut-off [Hz].
-    pub lowpass: Option<f64>,
-    /// Extra history positions [m].
-    pub history_points: Vec<f64>,
+    pub(crate) probe: f64,
+    pub(crate) window: (f64, f64),
+    pub(crate) lowpass: Option<f64>,
+    pub(crate) history_points: Vec<f64>,
 }
 
-/// A validated model, ready to simulate. It cannot exist with an invalid value.
+impl Output {
+    /// Probe position [m].
+    pub fn probe(&self) -> f64 {
+        self.probe
+    }
+    /// Evaluation window [m].
+    pub fn window(&self) -> (f64, f64) {
+        self.window
+    }
+    /// Contact-force low-pass cut-off [Hz].
+    pub fn lowpass(&self) -> Option<f64> {
+        self.lowpass
+    }
+    /// Extra history positions [m].
+    pub fn history_points(&self) -> &[f64] {
+        &self.history_points
+    }
+}
+
+/// A validated model, ready to simulate. It cannot exist with an invalid value: it is built
+/// only by [`ModelParams::validate`] and read through its accessors.
 #[derive(Debug, Clone)]
 pub struct Model {
+    pub(crate) params: ModelParams,
+    pub(crate) track: Track,
+    pub(crate) train: Train,
+    pub(crate) solver: Solver,
+    pub(crate) output: Output,
+}
+
+impl Model {
     /// The parameters it was built from.
-    pub params: ModelParams,
+    pub fn params(&self) -> &ModelParams {
+        &self.params
+    }
     /// The meshed track with its matrices.
-    pub track: Track,
+    pub fn track(&self) -> &Track {
+        &self.track
+    }
     /// The assembled train.
-    pub train: Train,
+    pub fn train(&self) -> &Train {
+        &self.train
+    }
     /// Time integration.
-    pub solver: Solver,
+    pub fn solver(&self) -> &Solver {
+        &self.solver
+    }
     /// Outputs.
-    pub output: Output,
+    pub fn output(&self) -> &Output {
+        &self.output
+    }
+    /// The same model stopped after at most `steps` time steps (at least one): the first part
+    /// of the passage, for benchmarks and tests that need only its start.
+    pub fn with_steps_at_most(&self, steps: usize) -> Model {
+        let mut m = self.clone();
+        m.solver.steps = self.solver.steps.min(steps).max(1);
+        m
+    }
+}
+
+/// Check the output settings against the track of length `len` [m].
+fn check_output(ck: &mut Checker, o: &crate::params::OutputParams, len: f64) {
+    let probe = o.probe.unwrap_or(0.5 * len);
+    if !(probe.is_finite() && (0.0..=len).contains(&probe)) {
+        ck.push("output.probe", &format!("must lie on the track, in [0, {len}] m"), probe);
+    }
+    let [w0, w1] = o.evaluation_window;
+    if !(w0.is_finite() && w1.is_finite() && 0.0 <= w0 && w0 < w1 && w1 <= 1.0) {
+        ck.push("output.evaluation_window", "must be [a, b] with 0 <= a < b <= 1", format!("[{w0}, {w1}]"));
+    }
+    if let Some(f) = o.contact_force_lowpass {
+        ck.positive("output.contact_force_lowpass", f);
+    }
+    for (i, &x) in o.history_points.iter().enumerate() {
+        if !(x.is_finite() && (0.0..=len).contains(&x)) {
+            ck.push(&format!("output.history_points[{i}]"), &format!("must lie in [0, {len}] m"), x);
+        }
+    }
+}
+
+/// Check the solver settings.
+fn check_solver(ck: &mut Checker, s: &crate::params::SolverParams) {
+    if !(s.steps_per_element.is_finite() && s.steps_per_element >= 1.0) {
+        ck.push("solver.steps_per_element", "must be a number >= 1", s.steps_per_element);
+    }
+    if !(s.steps_per_period.is_finite() && s.steps_per_period >= 4.0) {
+        ck.push("solver.steps_per_period", "must be a number >= 4", s.steps_per_period);
+    }
+    ck.non_negative("solver.extra_time", s.extra_time);
+    if let Some(r) = s.spectral_radius
+        && !(r.is_finite() && (0.5..=1.0).contains(&r))
+    {
+        ck.push("solver.spectral_radius", "must be a number in [0.5, 1] (1: average acceleration)", r);
+    }
+    if let Some(dt) = s.time_step {
+        ck.positive("solver.time_step", dt);
+    }
+}
+
+/// The highest frequency the time step must resolve [Hz]: the loaded-track frequency (report
+/// eq. 5) and the pad-passing frequency V/L_spr; refused when it is not finite.
+fn highest_frequency(track: &Track, train: &Train) -> Result<f64, SolverError> {
+    let mw = train.system.mw.iter().fold(0.0f64, |a, &b| a.max(b));
+    let (ei, m) = (track.rail.ei, track.rail.m);
+    let (f_res, f_pass) = match (track.pad_props, track.foundation, track.slab) {
+        (Some(p), _, _) => {
+            (Resonance::new(ei, m, p.stiffness / p.spacing, mw, p.spacing).frequency, train.speed / p.spacing)
+        }
+        (None, Some(fd), None) => (Resonance::new(ei, m, fd.stiffness, mw, 1.0).frequency, 0.0),
+        _ => (0.0, 0.0),
+    };
+    if !f_res.is_finite() {
+        return Err(SolverError::invalid(
+            "track.rail.bending_stiffness",
+            format!(
+                "gives a loaded-track frequency of {f_res} Hz, not a finite number (with mass per length {m} kg/m and the support's stiffness)"
+            ),
+            compact(ei),
+        ));
+    }
+    Ok(0.0f64.max(f_res).max(f_pass))
+}
+
+/// The user's time step, checked against what it must resolve.
+fn check_time_step(dt: f64, v: f64, h: f64, f_max: f64) -> Result<f64, SolverError> {
+    if v * dt > h * (1.0 + 1e-9) {
+        return Err(SolverError::invalid(
+            "solver.time_step",
+            format!(
+                "must not let a wheel skip an element: V·dt <= shortest element ({h:.4} m), i.e. dt <= {:.3e} s",
+                h / v
+            ),
+            dt,
+        ));
+    }
+    if f_max > 0.0 && dt > 0.25 / f_max {
+        return Err(SolverError::invalid(
+            "solver.time_step",
+            format!(
+                "must resolve the {f_max:.1} Hz loaded-track/pad-passing frequency with >= 4 steps per period, i.e. dt <= {:.3e} s",
+                0.25 / f_max
+            ),
+            dt,
+        ));
+    }
+    Ok(dt)
+}
+
+/// The time step and the number of steps: the automatic rule, or the user's step. Errors
+/// blame the field that sets the failing quantity: `solver.time_step` when the user set it,
+/// otherwise the train speed (or the rail, for a non-finite frequency).
+fn time_stepping(
+    s: &crate::params::SolverParams,
+    track: &Track,
+    train: &Train,
+) -> Result<(f64, usize, f64), SolverError> {
+    let v = train.speed;
+    let h = track.min_element_length();
+    let f_max = highest_frequency(track, train)?;
+    let dt_elem = h / (v * s.steps_per_element);
+    let dt_auto = if f_max > 0.0 { dt_elem.min(1.0 / (s.steps_per_period * f_max)) } else { dt_elem };
+    let (dt, path, value) = match s.time_step {
+        None => (dt_auto, "train.speed", v),
+        Some(dt) => (check_time_step(dt, v, h, f_max)?, "solver.time_step", dt),
+    };
+    if dt.is_nan() || dt < MIN_TIME_STEP {
+        return Err(SolverError::invalid(
+            path,
+            format!("gives a time step of {dt:.3e} s, shorter than the {MIN_TIME_STEP:e} s allowed"),
+            compact(value),
+        ));
+    }
+    let travel = track.length - train.start_position + train.system.wheelbase_total();
+    let t_end = travel / v + s.extra_time;
+    let steps = (t_end / dt - 1e-9).ceil().max(1.0);
+    if steps.is_nan() || steps > MAX_STEPS as f64 {
+        return Err(SolverError::invalid(
+            path,
+            format!(
+                "gives {steps:.3e} steps of {dt:.3e} s for {t_end:.3e} s of travel, more than the {MAX_STEPS} allowed"
+            ),
+            compact(value),
+        ));
+    }
+    Ok((dt, steps as usize, f_max))
 }
 
 impl ModelParams {
@@ -74,96 +267,18 @@ impl ModelParams {
         if train.start_position >= len {
             ck.push("train.start_position", &format!("must be < track.length ({len} m)"), train.start_position);
         }
-        let o = &self.output;
-        let probe = o.probe.unwrap_or(0.5 * len);
-        if !(probe.is_finite() && (0.0..=len).contains(&probe)) {
-            ck.push("output.probe", &format!("must lie on the track, in [0, {len}] m"), probe);
-        }
-        let [w0, w1] = o.evaluation_window;
-        if !(w0.is_finite() && w1.is_finite() && 0.0 <= w0 && w0 < w1 && w1 <= 1.0) {
-            ck.push("output.evaluation_window", "must be [a, b] with 0 <= a < b <= 1", format!("[{w0}, {w1}]"));
-        }
-        if let Some(f) = o.contact_force_lowpass {
-            ck.positive("output.contact_force_lowpass", f);
-        }
-        for (i, &x) in o.history_points.iter().enumerate() {
-            if !(x.is_finite() && (0.0..=len).contains(&x)) {
-                ck.push(&format!("output.history_points[{i}]"), &format!("must lie in [0, {len}] m"), x);
-            }
-        }
-        let s = &self.solver;
-        if !(s.steps_per_element.is_finite() && s.steps_per_element >= 1.0) {
-            ck.push("solver.steps_per_element", "must be a number >= 1", s.steps_per_element);
-        }
-        if !(s.steps_per_period.is_finite() && s.steps_per_period >= 4.0) {
-            ck.push("solver.steps_per_period", "must be a number >= 4", s.steps_per_period);
-        }
-        ck.non_negative("solver.extra_time", s.extra_time);
-        if let Some(r) = s.spectral_radius
-            && !(r.is_finite() && (0.5..=1.0).contains(&r))
-        {
-            ck.push("solver.spectral_radius", "must be a number in [0.5, 1] (1: average acceleration)", r);
-        }
-        if let Some(dt) = s.time_step {
-            ck.positive("solver.time_step", dt);
-        }
+        check_output(&mut ck, &self.output, len);
+        check_solver(&mut ck, &self.solver);
         ck.finish()?;
-
-        // Time step: the automatic rule, or the user's, checked against what it must resolve.
-        let v = train.speed;
-        let h = track.min_element_length();
-        let mw = train.system.mw.iter().fold(0.0f64, |a, &b| a.max(b));
-        let mut f_max = 0.0f64;
-        if let Some((kp, _, sp)) = track.pad_props {
-            f_max = f_max.max(Resonance::new(track.rail.ei, track.rail.m, kp / sp, mw, sp).frequency);
-            f_max = f_max.max(v / sp);
-        } else if let (Some((kf, _)), None) = (track.foundation, track.slab) {
-            f_max = f_max.max(Resonance::new(track.rail.ei, track.rail.m, kf, mw, 1.0).frequency);
-        }
-        let dt_elem = h / (v * s.steps_per_element);
-        let dt_auto = if f_max > 0.0 { dt_elem.min(1.0 / (s.steps_per_period * f_max)) } else { dt_elem };
-        let dt = match s.time_step {
-            None => dt_auto,
-            Some(dt) => {
-                if v * dt > h * (1.0 + 1e-9) {
-                    return Err(SolverError::invalid(
-                        "solver.time_step",
-                        format!(
-                            "must not let a wheel skip an element: V·dt <= shortest element ({h:.4} m), i.e. dt <= {:.3e} s",
-                            h / v
-                        ),
-                        dt,
-                    ));
-                }
-                if f_max > 0.0 && dt > 0.25 / f_max {
-                    return Err(SolverError::invalid(
-                        "solver.time_step",
-                        format!(
-                            "must resolve the {f_max:.1} Hz loaded-track/pad-passing frequency with >= 4 steps per period, i.e. dt <= {:.3e} s",
-                            0.25 / f_max
-                        ),
-                        dt,
-                    ));
-                }
-                dt
-            }
-        };
-        let travel = len - train.start_position + train.system.wheelbase_total();
-        let t_end = travel / v + s.extra_time;
-        let steps = (t_end / dt - 1e-9).ceil().max(1.0);
-        if steps > MAX_STEPS as f64 {
-            return Err(SolverError::invalid(
-                "solver.time_step",
-                format!("gives {steps:.0} steps for {t_end:.3} s of travel, more than the {MAX_STEPS} allowed"),
-                dt,
-            ));
-        }
+        let s = &self.solver;
+        let (dt, steps, f_max) = time_stepping(s, &track, &train)?;
         let rho = s.spectral_radius.unwrap_or(if train.system.nw > 1 { MULTI_WHEEL_SPECTRAL_RADIUS } else { 1.0 });
         let alpha = (1.0 - rho) / (1.0 + rho);
-        let solver =
-            Solver { dt, steps: steps as usize, convective: s.convective_terms, alpha, spectral_radius: rho, f_max };
+        let solver = Solver { dt, steps, convective: s.convective_terms, alpha, spectral_radius: rho, f_max };
+        let o = &self.output;
+        let [w0, w1] = o.evaluation_window;
         let output = Output {
-            probe,
+            probe: o.probe.unwrap_or(0.5 * len),
             window: (w0 * len, w1 * len),
             lowpass: o.contact_force_lowpass,
             history_points: o.history_points.clone(),

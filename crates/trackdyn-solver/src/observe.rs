@@ -212,12 +212,12 @@ impl Envelope {
             vehicle_bogie_window: vec![Extremes::default(); nv],
             bounce_dofs,
             pads,
-            pad_kc: tr.pad_props.map(|(k, c, _)| (k, c)).unwrap_or((0.0, 0.0)),
+            pad_kc: tr.pad_props.map_or((0.0, 0.0), |p| (p.stiffness, p.damping)),
             pad_force: Extremes::default(),
             slab_nodes,
             slab_defl: Extremes::default(),
             found_nodes,
-            found_kc: tr.foundation.unwrap_or((0.0, 0.0)),
+            found_kc: tr.foundation.map_or((0.0, 0.0), |f| (f.stiffness, f.damping)),
             found_load: Extremes::default(),
         }
     }

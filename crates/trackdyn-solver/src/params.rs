@@ -466,6 +466,112 @@ impl ModelParams {
     }
 }
 
+/// The unit of every numeric model field by dotted path (`[]` stands for any array index), as
+/// its documentation above states it; `1` for dimensionless. Declared here, in code, so that
+/// the study runner's Parquet metadata ([`unit_of`]) does not depend on the wording of a doc
+/// comment; a unit test checks that the two agree.
+pub const UNITS: &[(&str, &str)] = &[
+    ("output.contact_force_lowpass", "Hz"),
+    ("output.evaluation_window", "1"),
+    ("output.history_points", "m"),
+    ("output.probe", "m"),
+    ("solver.extra_time", "s"),
+    ("solver.spectral_radius", "1"),
+    ("solver.steps_per_element", "1"),
+    ("solver.steps_per_period", "1"),
+    ("solver.time_step", "s"),
+    ("track.ends.rail.damping", "N·s/m²"),
+    ("track.ends.rail.mass", "kg/m"),
+    ("track.ends.rail.stiffness", "N/m²"),
+    ("track.ends.slab.damping", "N·s/m²"),
+    ("track.ends.slab.mass", "kg/m"),
+    ("track.ends.slab.stiffness", "N/m²"),
+    ("track.foundation.damping", "N·s/m²"),
+    ("track.foundation.stiffness", "N/m²"),
+    ("track.length", "m"),
+    ("track.mesh.elements_per_pad_spacing", "1"),
+    ("track.mesh.max_element_length", "m"),
+    ("track.pads.damping", "N·s/m"),
+    ("track.pads.first_position", "m"),
+    ("track.pads.spacing", "m"),
+    ("track.pads.stiffness", "N/m"),
+    ("track.rail.bending_stiffness", "N·m²"),
+    ("track.rail.mass_per_length", "kg/m"),
+    ("track.slab.bending_stiffness", "N·m²"),
+    ("track.slab.first_joint", "m"),
+    ("track.slab.mass_per_length", "kg/m"),
+    ("track.slab.panel_length", "m"),
+    ("train.gravity", "m/s²"),
+    ("train.speed", "m/s"),
+    ("train.start_position", "m"),
+    ("train.vehicles[].body_mass", "kg"),
+    ("train.vehicles[].body_pitch_inertia", "kg·m²"),
+    ("train.vehicles[].bogie.mass", "kg"),
+    ("train.vehicles[].bogie.pitch_inertia", "kg·m²"),
+    ("train.vehicles[].bogie.primary_damping", "N·s/m"),
+    ("train.vehicles[].bogie.primary_stiffness", "N/m"),
+    ("train.vehicles[].bogie.wheel_mass", "kg"),
+    ("train.vehicles[].bogie.wheelbase", "m"),
+    ("train.vehicles[].bogie_spacing", "m"),
+    ("train.vehicles[].car.body_mass", "kg"),
+    ("train.vehicles[].car.body_pitch_inertia", "kg·m²"),
+    ("train.vehicles[].car.bogie.mass", "kg"),
+    ("train.vehicles[].car.bogie.pitch_inertia", "kg·m²"),
+    ("train.vehicles[].car.bogie.primary_damping", "N·s/m"),
+    ("train.vehicles[].car.bogie.primary_stiffness", "N/m"),
+    ("train.vehicles[].car.bogie.wheel_mass", "kg"),
+    ("train.vehicles[].car.bogie.wheelbase", "m"),
+    ("train.vehicles[].car.bogie_spacing", "m"),
+    ("train.vehicles[].car.centre_of_mass_offset", "m"),
+    ("train.vehicles[].car.front_overhang", "m"),
+    ("train.vehicles[].car.length", "m"),
+    ("train.vehicles[].car.offset", "m"),
+    ("train.vehicles[].car.secondary_damping", "N·s/m"),
+    ("train.vehicles[].car.secondary_stiffness", "N/m"),
+    ("train.vehicles[].centre_of_mass_offset", "m"),
+    ("train.vehicles[].count", "1"),
+    ("train.vehicles[].damping", "N·s/m"),
+    ("train.vehicles[].front_overhang", "m"),
+    ("train.vehicles[].length", "m"),
+    ("train.vehicles[].load", "N"),
+    ("train.vehicles[].mass", "kg"),
+    ("train.vehicles[].number", "1"),
+    ("train.vehicles[].offset", "m"),
+    ("train.vehicles[].pitch_inertia", "kg·m²"),
+    ("train.vehicles[].primary_damping", "N·s/m"),
+    ("train.vehicles[].primary_stiffness", "N/m"),
+    ("train.vehicles[].secondary_damping", "N·s/m"),
+    ("train.vehicles[].secondary_stiffness", "N/m"),
+    ("train.vehicles[].sprung_mass", "kg"),
+    ("train.vehicles[].stiffness", "N/m"),
+    ("train.vehicles[].wheel_mass", "kg"),
+    ("train.vehicles[].wheelbase", "m"),
+];
+
+/// The unit of the model field at `dotted` (`train.vehicles[0].load` → `N`, `track.pads.stiffness`
+/// → `N/m`); `None` for a field without one (a flag, a kind, an array element) or an unknown
+/// path.
+pub fn unit_of(dotted: &str) -> Option<&'static str> {
+    // Every `[index]` becomes `[]`.
+    let mut key = String::with_capacity(dotted.len());
+    let mut in_index = false;
+    for c in dotted.chars() {
+        match c {
+            '[' => {
+                in_index = true;
+                key.push('[');
+            }
+            ']' => {
+                in_index = false;
+                key.push(']');
+            }
+            _ if in_index => {}
+            _ => key.push(c),
+        }
+    }
+    UNITS.iter().find(|(p, _)| *p == key).map(|(_, u)| *u)
+}
+
 fn format_error(e: &serde_path_to_error::Error<serde_json::Error>) -> crate::SolverError {
     let inner = e.inner();
     let path = e.path().to_string();
@@ -477,4 +583,73 @@ fn format_error(e: &serde_path_to_error::Error<serde_json::Error>) -> crate::Sol
         format!("{path}: {inner}")
     };
     crate::SolverError::Format(msg)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use serde_json::Value;
+
+    /// The schema node of `dotted` (through `$ref`s and the vehicle variants).
+    fn node<'a>(schema: &'a Value, dotted: &str) -> Option<&'a Value> {
+        let defs = &schema["$defs"];
+        let resolve = |mut s: &'a Value| {
+            while let Some(r) = s.get("$ref").and_then(Value::as_str) {
+                s = &defs[r.strip_prefix("#/$defs/")?];
+            }
+            Some(s)
+        };
+        fn child<'a>(
+            s: &'a Value,
+            key: Option<&str>,
+            resolve: &dyn Fn(&'a Value) -> Option<&'a Value>,
+        ) -> Option<&'a Value> {
+            let s = resolve(s)?;
+            let direct = match key {
+                Some(k) => s.get("properties").and_then(|p| p.get(k)),
+                None => s.get("items"),
+            };
+            direct.or_else(|| {
+                ["oneOf", "anyOf", "allOf"]
+                    .iter()
+                    .flat_map(|c| s.get(*c).and_then(Value::as_array).into_iter().flatten())
+                    .find_map(|v| child(v, key, resolve))
+            })
+        }
+        let mut cur = schema;
+        for part in dotted.split('.') {
+            let (name, index) = part.strip_suffix("[]").map_or((part, false), |n| (n, true));
+            cur = child(cur, Some(name), &resolve)?;
+            if index {
+                cur = child(cur, None, &resolve)?;
+            }
+        }
+        Some(cur)
+    }
+
+    /// Each declared unit is the one the field's documentation states in brackets (`[N/m]`,
+    /// `[N/m per m = N/m²]`, `[-]` for 1), so the docs, the schema and the Parquet metadata say
+    /// the same.
+    #[test]
+    fn declared_units_match_the_field_docs() {
+        let schema = serde_json::to_value(schemars::schema_for!(ModelParams)).unwrap();
+        for (path, unit) in UNITS {
+            let field = node(&schema, path).unwrap_or_else(|| panic!("{path}: not a model field"));
+            let doc = field.get("description").and_then(Value::as_str).unwrap_or("");
+            let stated = if *unit == "1" { "-".to_string() } else { (*unit).to_string() };
+            let bracket = doc.find('[').and_then(|a| doc[a..].find(']').map(|b| &doc[a + 1..a + b]));
+            let ok = bracket.is_some_and(|b| b == stated || b.ends_with(&format!("= {stated}")));
+            assert!(ok, "{path}: declared [{unit}], documented {doc:?}");
+        }
+    }
+
+    #[test]
+    fn unit_of_reads_indices_as_any() {
+        assert_eq!(unit_of("train.speed"), Some("m/s"));
+        assert_eq!(unit_of("train.vehicles[3].load"), Some("N"));
+        assert_eq!(unit_of("train.vehicles[0].car.bogie.primary_stiffness"), Some("N/m"));
+        assert_eq!(unit_of("track.foundation.stiffness"), Some("N/m²"));
+        assert_eq!(unit_of("solver.convective_terms"), None);
+        assert_eq!(unit_of("track.no_such_field"), None);
+    }
 }

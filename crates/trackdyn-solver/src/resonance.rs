@@ -46,7 +46,8 @@ impl crate::Model {
     /// The report's estimate for this model's rail, pads and heaviest wheel; `None` without
     /// pads.
     pub fn resonance(&self) -> Option<Resonance> {
-        let (kp, _, sp) = self.track.pad_props?;
+        let pads = self.track.pad_props?;
+        let (kp, sp) = (pads.stiffness, pads.spacing);
         let mw = self.train.system.mw.iter().fold(0.0f64, |a, &b| a.max(b));
         Some(Resonance::new(self.track.rail.ei, self.track.rail.m, kp / sp, mw, sp))
     }

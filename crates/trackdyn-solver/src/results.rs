@@ -3,7 +3,7 @@
 //!
 //! Every scalar column is declared once, in [`COLUMNS`] (name, unit, role, getter), or, for a
 //! quantity sampled under each wheel at every step and reduced to its maximum, in the
-//! [`wheel_maxima!`] list at the end of this file: one entry there gives the column, its
+//! `wheel_maxima!` list at the end of this file: one entry there gives the column, its
 //! per-wheel columns `wheel_{j}.NAME`, the field of [`WheelResult`] and [`Results`], and the
 //! sampling in the envelope ([`crate::observe::Envelope`]).
 
@@ -263,7 +263,7 @@ pub enum Span {
     Whole,
 }
 
-/// The declaration of one wheel-maximum column (made by [`wheel_maxima!`]).
+/// The declaration of one wheel-maximum column (made by `wheel_maxima!`).
 #[derive(Debug, Clone, Copy)]
 pub struct WheelMaximumDef {
     /// Column name.

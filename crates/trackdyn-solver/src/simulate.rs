@@ -8,7 +8,7 @@
 //! train), solves the step through a [`StepSolver`] (the fast path or the reference path),
 //! advances the motion and tells the observers.
 
-use crate::banded::SparseRows;
+use crate::banded::{BandedLdlt, SparseRows};
 use crate::integrator::{Integrator, Motion};
 use crate::interaction::FastStep;
 use crate::observe::{Envelope, HistoryRecorder, Observer, StepView};
@@ -60,6 +60,20 @@ pub fn run_with(model: &Model, history: bool, path: SolvePath) -> Result<Outcome
     Ok(Outcome { results: env.finish(model), history: rec.map(|r| r.columns) })
 }
 
+/// A run whose rail deflection under a wheel grows beyond this multiple of the static scale
+/// (the larger of the static deflection under the wheels at the start and that at the probe
+/// under the heaviest wheel load) is refused as blown up [-]. Physical responses stay close to
+/// the static one (the largest rail deflection under a wheel is at most 1.3 times R_s over the
+/// shipped models at 5 to 150 m/s, docs/architecture.md, "Blown-up runs"); the blow-ups of an unstable step reach 1e7
+/// and more (rail deflection 8545 m against 5e-4 m static with 4 steps per period and one step
+/// per element at 90 m/s).
+pub const GROWTH_LIMIT: f64 = 1e3;
+
+/// A run whose rail deflection under a wheel, static or dynamic, exceeds this is refused [m]:
+/// the linear small-deflection model means nothing there (a foundation of 1e-300 N/m² gives
+/// 3e63 m).
+pub const DEFLECTION_LIMIT: f64 = 1.0;
+
 /// The wheels' positions and rail points at one train position.
 struct Wheels {
     x: Vec<f64>,
@@ -107,11 +121,25 @@ pub fn integrate_with(model: &Model, observers: &mut [&mut dyn Observer], path: 
     };
     let int = Integrator::new(model.solver.dt, model.solver.alpha);
     let a_hat = int.effective_matrix(&tr.k, &tr.m, &tr.c);
-    let lp = Loop::new(model, int, wheels, stat);
+    let lp = Loop::new(model, int, wheels, stat, probe_reference(model, &k_fac))?;
     match path {
         SolvePath::Fast => lp.run(observers, FastStep::new(&a_hat.ldlt()?)),
         SolvePath::Reference => lp.run(observers, ReferenceStep::new(&a_hat)),
     }
+}
+
+/// The static rail deflection at the probe under the heaviest static wheel load standing there
+/// [m] (one solve with K): the scale of the run's response wherever the train starts (a wheel
+/// starting next to a pinned end deflects the rail far less than at mid-span).
+fn probe_reference(model: &Model, k: &BandedLdlt) -> f64 {
+    let probe = model.track.rail_point(model.output.probe, 0).0;
+    let mut y = vec![0.0; model.track.ndof];
+    for j in 0..4 {
+        y[probe.dofs[j]] += probe.shape.n[j];
+    }
+    k.solve_in_place(&mut y);
+    let load = model.train.static_loads.iter().fold(0.0f64, |a, &b| a.max(b.abs()));
+    load * probe.value(&y)
 }
 
 /// The static equilibrium K·u = Σ Nⱼᵀ Fⱼ with the bodies' static loads: (u, body DOFs and
@@ -144,6 +172,8 @@ struct Loop<'m> {
     track: Motion,
     bodies: Motion,
     static_force: Vec<f64>,
+    /// The largest |rail deflection| under a wheel that the run may reach [m].
+    deflection_limit: f64,
     /// HHT-α histories E of the wheels' equations and their forces (empty for average
     /// acceleration).
     wheel_e: Vec<f64>,
@@ -153,11 +183,32 @@ struct Loop<'m> {
 }
 
 impl<'m> Loop<'m> {
-    fn new(model: &'m Model, int: Integrator, wheels: Wheels, (u, out): (Vec<f64>, StepOut)) -> Self {
+    /// The loop from the static state `(u, out)`; `reference` is a static deflection of the
+    /// run's scale [m] (with the largest static one under the wheels at the start, the base of
+    /// the growth check).
+    fn new(
+        model: &'m Model,
+        int: Integrator,
+        wheels: Wheels,
+        (u, out): (Vec<f64>, StepOut),
+        reference: f64,
+    ) -> Result<Self, SolverError> {
         let tr = &model.track;
         let v_conv = if model.solver.convective { model.train.speed } else { 0.0 };
         let nw = if int.is_hht() { model.train.system.nw } else { 0 };
-        Loop {
+        let static_max = wheels.points.iter().map(|p| p.value(&u).abs()).fold(0.0, f64::max);
+        let scale = static_max.max(reference.abs());
+        if scale.is_nan() || scale > DEFLECTION_LIMIT {
+            return Err(SolverError::Numerical {
+                step: 0,
+                time_s: 0.0,
+                what: format!(
+                    "the static rail deflection under the train is {scale:.3e} m, beyond {DEFLECTION_LIMIT} m: the track does not carry the load (parameters out of range)"
+                ),
+            });
+        }
+        let deflection_limit = if scale > 0.0 { DEFLECTION_LIMIT.min(GROWTH_LIMIT * scale) } else { DEFLECTION_LIMIT };
+        Ok(Loop {
             model,
             int,
             d: int.discretisation(v_conv),
@@ -165,11 +216,12 @@ impl<'m> Loop<'m> {
             track: Motion::at_rest(&int, u, false),
             bodies: Motion::at_rest(&int, out.q, true),
             static_force: out.force,
+            deflection_limit,
             wheel_e: vec![0.0; nw],
             wheel_f: vec![0.0; nw],
             m_sp: tr.m.to_sparse(),
             c_sp: tr.c.to_sparse(),
-        }
+        })
     }
 
     fn tell(&self, observers: &mut [&mut dyn Observer], step: usize, time: f64, front: f64, force: &[f64]) {
@@ -225,14 +277,36 @@ impl<'m> Loop<'m> {
             let out = solver.out();
             self.bodies.set_x(&out.q);
             self.bodies.advance(&self.int);
-            if out.force.iter().any(|f| !f.is_finite()) || self.bodies.xdd().iter().any(|a| !a.is_finite()) {
-                return Err(SolverError::Numerical {
-                    step,
-                    time_s: t,
-                    what: "non-finite contact force or body acceleration".into(),
-                });
-            }
+            self.check(step, t, &out.force)?;
             self.tell(observers, step, t, front, &out.force);
+        }
+        if self.track.x().iter().chain(self.track.xd()).any(|v| !v.is_finite()) {
+            let (step, time_s) = (model.solver.steps, model.solver.steps as f64 * dt);
+            return Err(SolverError::Numerical {
+                step,
+                time_s,
+                what: "non-finite track displacement or velocity".into(),
+            });
+        }
+        Ok(())
+    }
+
+    /// Refuse a step with a non-finite contact force or body acceleration, or whose rail
+    /// deflection under a wheel is not finite or beyond the deflection limit (a blow-up:
+    /// [`GROWTH_LIMIT`], [`DEFLECTION_LIMIT`]).
+    fn check(&self, step: usize, time_s: f64, force: &[f64]) -> Result<(), SolverError> {
+        let fail = |what: String| Err(SolverError::Numerical { step, time_s, what });
+        if force.iter().any(|f| !f.is_finite()) || self.bodies.xdd().iter().any(|a| !a.is_finite()) {
+            return fail("non-finite contact force or body acceleration".into());
+        }
+        for (j, p) in self.wheels.points.iter().enumerate() {
+            let w = p.value(self.track.x());
+            if w.is_nan() || w.abs() > self.deflection_limit {
+                return fail(format!(
+                    "the rail deflection under wheel {j} is {w:.3e} m, beyond {:.3e} m (the smaller of {GROWTH_LIMIT:e} times the static one and {DEFLECTION_LIMIT} m): the response blew up (a time step too long for the model, or parameters out of range)",
+                    self.deflection_limit
+                ));
+            }
         }
         Ok(())
     }

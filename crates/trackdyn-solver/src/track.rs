@@ -1,9 +1,5 @@
-//! The validated track: mesh, DOF numbering and the assembled constant matrices.
-//!
-//! Nodes sit at every pad, panel joint and track end; each interval between them is split into
-//! equal elements no longer than the target length. At each station x along the track the
-//! DOFs are numbered rail (w, θ), then slab (w, θ) — two slab nodes at a panel joint, one per
-//! panel — so every matrix is banded with a half-bandwidth of a few DOFs.
+//! The validated track: its layers' properties, the mesh ([`crate::mesh`]) and the assembled
+//! constant matrices K, M, C.
 
 use crate::SolverError;
 use crate::banded::SymBanded;
@@ -11,10 +7,8 @@ use crate::element::beam;
 use crate::element::semi_infinite::{SemiInfinite, Side};
 use crate::element::shape::{ShapeRow, hermite};
 use crate::error::Checker;
+use crate::mesh::{MERGE_TOL, Mesh, SlabNodes};
 use crate::params::{EndKind, TrackParams};
-
-/// Points closer than this are one mesh station [m].
-const MERGE_TOL: f64 = 1e-6;
 
 /// A beam layer's validated properties.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -23,6 +17,26 @@ pub struct Beam {
     pub ei: f64,
     /// Mass per length [kg/m].
     pub m: f64,
+}
+
+/// The pads' validated properties.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PadProps {
+    /// Stiffness of one pad [N/m].
+    pub stiffness: f64,
+    /// Viscous damping of one pad [N·s/m].
+    pub damping: f64,
+    /// Distance between adjacent pads [m].
+    pub spacing: f64,
+}
+
+/// The continuous foundation's validated properties.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FoundationProps {
+    /// Stiffness per unit length [N/m²].
+    pub stiffness: f64,
+    /// Damping per unit length [N·s/m²].
+    pub damping: f64,
 }
 
 /// A discrete pad: its station and the DOFs it joins.
@@ -80,45 +94,90 @@ impl RailPoint {
     }
 }
 
-/// The validated, meshed and assembled track.
+/// The validated, meshed and assembled track. Built only by [`TrackParams::validate`]; read
+/// through its accessors.
 #[derive(Debug, Clone)]
 pub struct Track {
-    /// Track length [m].
-    pub length: f64,
-    /// Rail properties.
-    pub rail: Beam,
-    /// Slab properties, if any.
-    pub slab: Option<Beam>,
-    /// Pad stiffness [N/m] and damping [N·s/m] and spacing [m], if any.
-    pub pad_props: Option<(f64, f64, f64)>,
-    /// Foundation stiffness [N/m²] and damping [N·s/m²], if any.
-    pub foundation: Option<(f64, f64)>,
-    /// Station coordinates [m].
-    pub stations: Vec<f64>,
-    /// Rail (w, θ) DOFs of each station.
-    pub rail_dofs: Vec<[usize; 2]>,
-    /// Slab (w, θ) DOFs of each station: (left-side node, right-side node); equal except at
-    /// a panel joint.
-    pub slab_dofs: Vec<([usize; 2], [usize; 2])>,
-    /// The pads.
-    pub pads: Vec<Pad>,
-    /// Panel joint positions [m].
-    pub joints: Vec<f64>,
+    pub(crate) length: f64,
+    pub(crate) rail: Beam,
+    pub(crate) slab: Option<Beam>,
+    pub(crate) pad_props: Option<PadProps>,
+    pub(crate) foundation: Option<FoundationProps>,
+    pub(crate) stations: Vec<f64>,
+    pub(crate) rail_dofs: Vec<[usize; 2]>,
+    /// Slab nodes of each station; empty without a slab.
+    pub(crate) slab_dofs: Vec<SlabNodes>,
+    pub(crate) pads: Vec<Pad>,
+    pub(crate) joints: Vec<f64>,
     /// Rail semi-infinite elements at x = 0 and x = L (when the ends are semi-infinite).
-    pub rail_ends: Option<(SemiInfinite, SemiInfinite)>,
-    /// Boundary condition kind.
-    pub end_kind: EndKind,
-    /// Number of DOFs.
-    pub ndof: usize,
-    /// Stiffness matrix [N/m, N, N·m].
-    pub k: SymBanded,
-    /// Mass matrix [kg, kg·m, kg·m²].
-    pub m: SymBanded,
-    /// Damping matrix [N·s/m, …].
-    pub c: SymBanded,
+    pub(crate) rail_ends: Option<(SemiInfinite, SemiInfinite)>,
+    pub(crate) end_kind: EndKind,
+    pub(crate) ndof: usize,
+    pub(crate) k: SymBanded,
+    pub(crate) m: SymBanded,
+    pub(crate) c: SymBanded,
     /// DOFs held at zero by pinned or clamped ends.
-    pub fixed: Vec<usize>,
+    pub(crate) fixed: Vec<usize>,
     is_fixed: Vec<bool>,
+}
+
+impl Track {
+    /// Track length [m].
+    pub fn length(&self) -> f64 {
+        self.length
+    }
+    /// Rail properties.
+    pub fn rail(&self) -> Beam {
+        self.rail
+    }
+    /// Slab properties, if any.
+    pub fn slab(&self) -> Option<Beam> {
+        self.slab
+    }
+    /// Pad properties, if any.
+    pub fn pad_props(&self) -> Option<PadProps> {
+        self.pad_props
+    }
+    /// Foundation properties, if any.
+    pub fn foundation(&self) -> Option<FoundationProps> {
+        self.foundation
+    }
+    /// Station coordinates [m].
+    pub fn stations(&self) -> &[f64] {
+        &self.stations
+    }
+    /// The pads.
+    pub fn pads(&self) -> &[Pad] {
+        &self.pads
+    }
+    /// Panel joint positions [m].
+    pub fn joints(&self) -> &[f64] {
+        &self.joints
+    }
+    /// Boundary condition kind.
+    pub fn end_kind(&self) -> EndKind {
+        self.end_kind
+    }
+    /// Number of DOFs.
+    pub fn ndof(&self) -> usize {
+        self.ndof
+    }
+    /// Stiffness matrix [N/m, N, N·m].
+    pub fn k(&self) -> &SymBanded {
+        &self.k
+    }
+    /// Mass matrix [kg, kg·m, kg·m²].
+    pub fn m(&self) -> &SymBanded {
+        &self.m
+    }
+    /// Damping matrix [N·s/m, …].
+    pub fn c(&self) -> &SymBanded {
+        &self.c
+    }
+    /// DOFs held at zero by pinned or clamped ends.
+    pub fn fixed(&self) -> &[usize] {
+        &self.fixed
+    }
 }
 
 impl TrackParams {
@@ -208,219 +267,180 @@ impl TrackParams {
     }
 }
 
-/// Default first pad: the layout symmetric about L/2 with L/2 half-way between two pads.
-fn default_first_pad(length: f64, spacing: f64) -> f64 {
-    let a = 0.5 * length - 0.5 * spacing;
-    a - (a / spacing).floor() * spacing
+/// Assembly state: the three matrices.
+struct Matrices {
+    k: SymBanded,
+    m: SymBanded,
+    c: SymBanded,
 }
 
-/// Default first joint: the central panel centred on L/2.
-fn default_first_joint(length: f64, panel: f64) -> f64 {
-    let a = 0.5 * length - 0.5 * panel;
-    let j = a - (a / panel).floor() * panel;
-    if j <= MERGE_TOL { j + panel } else { j }
-}
-
-fn build(tp: &TrackParams) -> Result<Track, SolverError> {
-    let length = tp.length;
-    let rail = Beam { ei: tp.rail.bending_stiffness, m: tp.rail.mass_per_length };
-    let slab = tp.slab.as_ref().map(|s| Beam { ei: s.bending_stiffness, m: s.mass_per_length });
-    let pad_props = tp.pads.as_ref().map(|p| (p.stiffness, p.damping, p.spacing));
-    let foundation = tp.foundation.as_ref().map(|f| (f.stiffness, f.damping));
-
-    // Pad and joint positions.
-    let mut pad_x = Vec::new();
-    if let Some(p) = &tp.pads {
-        let mut x = p.first_position.unwrap_or_else(|| default_first_pad(length, p.spacing));
-        while x <= length + MERGE_TOL {
-            pad_x.push(x.min(length));
-            x += p.spacing;
-        }
-    }
-    let mut joints = Vec::new();
-    if let Some(lp) = tp.slab.as_ref().and_then(|s| s.panel_length) {
-        let first = tp.slab.as_ref().and_then(|s| s.first_joint).unwrap_or_else(|| default_first_joint(length, lp));
-        let mut x = first;
-        while x < length - MERGE_TOL {
-            if x > MERGE_TOL {
-                joints.push(x);
-            }
-            x += lp;
-        }
-    }
-
-    // Breakpoints, then equal subdivision of each interval.
-    let h_target = match (tp.mesh.max_element_length, &tp.pads) {
-        (Some(h), _) => h,
-        (None, Some(p)) => p.spacing / f64::from(tp.mesh.elements_per_pad_spacing),
-        (None, None) => unreachable!("validated"),
-    };
-    let mut bps: Vec<f64> = vec![0.0, length];
-    bps.extend(&pad_x);
-    bps.extend(&joints);
-    bps.sort_by(f64::total_cmp);
-    bps.dedup_by(|a, b| (*a - *b).abs() < MERGE_TOL);
-    let mut stations = vec![bps[0]];
-    for w in bps.windows(2) {
-        let len = w[1] - w[0];
-        let ne = ((len / h_target) - 1e-9).ceil().max(1.0) as usize;
-        for e in 1..=ne {
-            stations.push(if e == ne { w[1] } else { w[0] + len * e as f64 / ne as f64 });
-        }
-    }
-    let ns = stations.len();
-    if ns > 2_000_000 {
-        return Err(SolverError::invalid("track.mesh", "gives more than 2 000 000 nodes", ns));
-    }
-    let station_of = |x: f64| -> usize {
-        let i = stations.partition_point(|&s| s < x - MERGE_TOL);
-        debug_assert!((stations[i] - x).abs() < MERGE_TOL);
-        i
-    };
-    let joint_station: Vec<usize> = joints.iter().map(|&x| station_of(x)).collect();
-
-    // DOF numbering along x.
-    let mut ndof = 0;
-    let mut rail_dofs = Vec::with_capacity(ns);
-    let mut slab_dofs = Vec::with_capacity(ns);
-    let mut ji = 0;
-    for i in 0..ns {
-        rail_dofs.push([ndof, ndof + 1]);
-        ndof += 2;
-        if slab.is_some() {
-            let left = [ndof, ndof + 1];
-            ndof += 2;
-            if ji < joint_station.len() && joint_station[ji] == i {
-                ji += 1;
-                let right = [ndof, ndof + 1];
-                ndof += 2;
-                slab_dofs.push((left, right));
-            } else {
-                slab_dofs.push((left, left));
-            }
-        } else {
-            slab_dofs.push(([usize::MAX; 2], [usize::MAX; 2]));
-        }
-    }
-    // Half-bandwidth: largest DOF distance within one element (station i to i+1).
-    let mut b = 1;
-    for i in 0..ns - 1 {
-        let lo = rail_dofs[i][0];
-        let hi = if slab.is_some() { slab_dofs[i + 1].0[1] } else { rail_dofs[i + 1][1] };
-        b = b.max(hi - lo);
-    }
-    let mut k = SymBanded::zeros(ndof, b);
-    let mut m = SymBanded::zeros(ndof, b);
-    let mut c = SymBanded::zeros(ndof, b);
-    let add4 = |a: &mut SymBanded, d: [usize; 4], e: &beam::Mat4| {
+impl Matrices {
+    fn add4(a: &mut SymBanded, d: [usize; 4], e: &beam::Mat4) {
         for r in 0..4 {
             for s in 0..=r {
                 a.add(d[r], d[s], e[r][s]);
             }
         }
-    };
-    // Beam elements; the foundation goes under the slab, or under the rail without a slab.
-    for i in 0..ns - 1 {
+    }
+
+    fn add_semi(&mut self, d: [usize; 2], e: &SemiInfinite) {
+        let (ke, me, ce) = (e.stiffness(), e.mass(), e.damping());
+        for r in 0..2 {
+            for s in 0..=r {
+                self.k.add(d[r], d[s], ke[r][s]);
+                self.m.add(d[r], d[s], me[r][s]);
+                self.c.add(d[r], d[s], ce[r][s]);
+            }
+        }
+    }
+}
+
+/// The validated properties of the layers.
+struct Layers {
+    rail: Beam,
+    slab: Option<Beam>,
+    pads: Option<PadProps>,
+    foundation: Option<FoundationProps>,
+}
+
+impl Layers {
+    fn of(tp: &TrackParams) -> Self {
+        Layers {
+            rail: Beam { ei: tp.rail.bending_stiffness, m: tp.rail.mass_per_length },
+            slab: tp.slab.as_ref().map(|s| Beam { ei: s.bending_stiffness, m: s.mass_per_length }),
+            pads: tp.pads.as_ref().map(|p| PadProps { stiffness: p.stiffness, damping: p.damping, spacing: p.spacing }),
+            foundation: tp.foundation.as_ref().map(|f| FoundationProps { stiffness: f.stiffness, damping: f.damping }),
+        }
+    }
+}
+
+/// Beam elements; the foundation goes under the slab, or under the rail without a slab.
+fn add_beams(mx: &mut Matrices, mesh: &Mesh, ly: &Layers) {
+    let (stations, rail_dofs) = (&mesh.stations, &mesh.rail_dofs);
+    for i in 0..stations.len() - 1 {
         let h = stations[i + 1] - stations[i];
         let rd = [rail_dofs[i][0], rail_dofs[i][1], rail_dofs[i + 1][0], rail_dofs[i + 1][1]];
-        add4(&mut k, rd, &beam::stiffness(rail.ei, h));
-        add4(&mut m, rd, &beam::consistent(rail.m, h));
-        let fd = if let Some(sl) = slab {
-            let (l, r) = (slab_dofs[i].1, slab_dofs[i + 1].0);
+        Matrices::add4(&mut mx.k, rd, &beam::stiffness(ly.rail.ei, h));
+        Matrices::add4(&mut mx.m, rd, &beam::consistent(ly.rail.m, h));
+        let fd = if let Some(sl) = ly.slab {
+            let (l, r) = (mesh.slab_dofs[i].right, mesh.slab_dofs[i + 1].left);
             let sd = [l[0], l[1], r[0], r[1]];
-            add4(&mut k, sd, &beam::stiffness(sl.ei, h));
-            add4(&mut m, sd, &beam::consistent(sl.m, h));
+            Matrices::add4(&mut mx.k, sd, &beam::stiffness(sl.ei, h));
+            Matrices::add4(&mut mx.m, sd, &beam::consistent(sl.m, h));
             sd
         } else {
             rd
         };
-        if let Some((kf, cf)) = foundation {
-            add4(&mut k, fd, &beam::consistent(kf, h));
-            if cf > 0.0 {
-                add4(&mut c, fd, &beam::consistent(cf, h));
+        if let Some(f) = ly.foundation {
+            Matrices::add4(&mut mx.k, fd, &beam::consistent(f.stiffness, h));
+            if f.damping > 0.0 {
+                Matrices::add4(&mut mx.c, fd, &beam::consistent(f.damping, h));
             }
         }
     }
-    // Pads.
-    let mut pads = Vec::with_capacity(pad_x.len());
-    if let Some((kp, cp, _)) = pad_props {
-        for &x in &pad_x {
-            let i = station_of(x);
-            let rw = rail_dofs[i][0];
-            let sw = slab.map(|_| {
-                let (l, r) = slab_dofs[i];
-                if l == r { [(l[0], 1.0), (l[0], 0.0)] } else { [(l[0], 0.5), (r[0], 0.5)] }
-            });
-            let mut comb = vec![(rw, 1.0)];
-            if let Some(sw) = sw {
-                comb.extend(sw.iter().filter(|e| e.1 != 0.0).map(|&(d, wgt)| (d, -wgt)));
-            }
-            let coupling = |a: &mut SymBanded, v: f64| add_combination(a, &comb, v);
-            coupling(&mut k, kp);
-            if cp > 0.0 {
-                coupling(&mut c, cp);
-            }
-            pads.push(Pad { x, rail_w: rw, slab_w: sw });
-        }
-    }
+}
 
-    // Ends.
-    let mut fixed = Vec::new();
-    let mut rail_ends = None;
-    let last = ns - 1;
-    match tp.ends.kind {
-        EndKind::SemiInfinite => {
-            let (kr, cr) = match (pad_props, foundation, slab) {
-                (Some((kp, cp, sp)), _, _) => (kp / sp, cp / sp),
-                (None, Some((kf, cf)), None) => (kf, cf),
-                _ => (f64::NAN, 0.0),
-            };
-            let o = tp.ends.rail.clone().unwrap_or_default();
-            let (kr, mr, cr) = (o.stiffness.unwrap_or(kr), o.mass.unwrap_or(rail.m), o.damping.unwrap_or(cr));
-            let mk = |side| SemiInfinite { ei: rail.ei, k: kr, m: mr, c: cr, side };
-            let (left, right) = (mk(Side::Negative), mk(Side::Positive));
-            add_semi(&mut k, &mut m, &mut c, rail_dofs[0], &left);
-            add_semi(&mut k, &mut m, &mut c, rail_dofs[last], &right);
-            rail_ends = Some((left, right));
-            if let Some(sl) = slab {
-                let o = tp.ends.slab.clone().unwrap_or_default();
-                let (kf, cf) = foundation.unwrap_or((f64::NAN, 0.0));
-                let (ks, ms, cs) = (o.stiffness.unwrap_or(kf), o.mass.unwrap_or(sl.m), o.damping.unwrap_or(cf));
-                let mk = |side| SemiInfinite { ei: sl.ei, k: ks, m: ms, c: cs, side };
-                add_semi(&mut k, &mut m, &mut c, slab_dofs[0].0, &mk(Side::Negative));
-                add_semi(&mut k, &mut m, &mut c, slab_dofs[last].1, &mk(Side::Positive));
-            }
+/// The pads: springs between the rail node and the slab node(s) below (or the ground).
+fn add_pads(mx: &mut Matrices, mesh: &Mesh, ly: &Layers) -> Vec<Pad> {
+    let mut pads = Vec::with_capacity(mesh.pad_x.len());
+    let Some(pp) = ly.pads else { return pads };
+    for &x in &mesh.pad_x {
+        let i = mesh.station_of(x);
+        let rw = mesh.rail_dofs[i][0];
+        let sw = ly.slab.map(|_| {
+            let SlabNodes { left: l, right: r } = mesh.slab_dofs[i];
+            if l == r { [(l[0], 1.0), (l[0], 0.0)] } else { [(l[0], 0.5), (r[0], 0.5)] }
+        });
+        let mut comb = vec![(rw, 1.0)];
+        if let Some(sw) = sw {
+            comb.extend(sw.iter().filter(|e| e.1 != 0.0).map(|&(d, wgt)| (d, -wgt)));
         }
-        EndKind::Free => {}
-        EndKind::Pinned | EndKind::Clamped => {
-            let clamp = tp.ends.kind == EndKind::Clamped;
-            for st in [0, last] {
-                let mut ds = vec![rail_dofs[st]];
-                if slab.is_some() {
-                    ds.push(if st == 0 { slab_dofs[st].0 } else { slab_dofs[st].1 });
-                }
-                for d in ds {
-                    fixed.push(d[0]);
-                    if clamp {
-                        fixed.push(d[1]);
-                    }
-                }
+        add_combination(&mut mx.k, &comb, pp.stiffness);
+        if pp.damping > 0.0 {
+            add_combination(&mut mx.c, &comb, pp.damping);
+        }
+        pads.push(Pad { x, rail_w: rw, slab_w: sw });
+    }
+    pads
+}
+
+/// Semi-infinite ends on the rail and the slab: their elements (the rail's are returned, for
+/// the loads beyond the mesh).
+fn add_semi_infinite_ends(
+    mx: &mut Matrices,
+    mesh: &Mesh,
+    ly: &Layers,
+    tp: &TrackParams,
+) -> (SemiInfinite, SemiInfinite) {
+    let last = mesh.stations.len() - 1;
+    let (kr, cr) = match (ly.pads, ly.foundation, ly.slab) {
+        (Some(p), _, _) => (p.stiffness / p.spacing, p.damping / p.spacing),
+        (None, Some(f), None) => (f.stiffness, f.damping),
+        _ => (f64::NAN, 0.0),
+    };
+    let o = tp.ends.rail.clone().unwrap_or_default();
+    let (kr, mr, cr) = (o.stiffness.unwrap_or(kr), o.mass.unwrap_or(ly.rail.m), o.damping.unwrap_or(cr));
+    let rail = ly.rail;
+    let mk = |side| SemiInfinite { ei: rail.ei, k: kr, m: mr, c: cr, side };
+    let (left, right) = (mk(Side::Negative), mk(Side::Positive));
+    mx.add_semi(mesh.rail_dofs[0], &left);
+    mx.add_semi(mesh.rail_dofs[last], &right);
+    if let Some(sl) = ly.slab {
+        let o = tp.ends.slab.clone().unwrap_or_default();
+        let (kf, cf) = ly.foundation.map_or((f64::NAN, 0.0), |f| (f.stiffness, f.damping));
+        let (ks, ms, cs) = (o.stiffness.unwrap_or(kf), o.mass.unwrap_or(sl.m), o.damping.unwrap_or(cf));
+        let mk = |side| SemiInfinite { ei: sl.ei, k: ks, m: ms, c: cs, side };
+        mx.add_semi(mesh.slab_dofs[0].left, &mk(Side::Negative));
+        mx.add_semi(mesh.slab_dofs[last].right, &mk(Side::Positive));
+    }
+    (left, right)
+}
+
+/// DOFs held at zero by pinned (deflection) or clamped (deflection and rotation) ends.
+fn fixed_dofs(mesh: &Mesh, kind: EndKind) -> Vec<usize> {
+    let mut fixed = Vec::new();
+    if !matches!(kind, EndKind::Pinned | EndKind::Clamped) {
+        return fixed;
+    }
+    let last = mesh.stations.len() - 1;
+    for st in [0, last] {
+        let mut ds = vec![mesh.rail_dofs[st]];
+        if let Some(s) = mesh.slab_dofs.get(st) {
+            ds.push(if st == 0 { s.left } else { s.right });
+        }
+        for d in ds {
+            fixed.push(d[0]);
+            if kind == EndKind::Clamped {
+                fixed.push(d[1]);
             }
         }
     }
+    fixed
+}
+
+fn build(tp: &TrackParams) -> Result<Track, SolverError> {
+    let ly = Layers::of(tp);
+    let mesh = Mesh::build(tp)?;
+    let (ndof, b) = (mesh.ndof, mesh.bandwidth);
+    let mut mx = Matrices { k: SymBanded::zeros(ndof, b), m: SymBanded::zeros(ndof, b), c: SymBanded::zeros(ndof, b) };
+    add_beams(&mut mx, &mesh, &ly);
+    let pads = add_pads(&mut mx, &mesh, &ly);
+    let rail_ends = (tp.ends.kind == EndKind::SemiInfinite).then(|| add_semi_infinite_ends(&mut mx, &mesh, &ly, tp));
+    let fixed = fixed_dofs(&mesh, tp.ends.kind);
     let mut is_fixed = vec![false; ndof];
     for &d in &fixed {
         is_fixed[d] = true;
-        k.fix(d, 1.0);
-        m.fix(d, 0.0);
-        c.fix(d, 0.0);
+        mx.k.fix(d, 1.0);
+        mx.m.fix(d, 0.0);
+        mx.c.fix(d, 0.0);
     }
+    let Mesh { stations, joints, rail_dofs, slab_dofs, .. } = mesh;
     Ok(Track {
-        length,
-        rail,
-        slab,
-        pad_props,
-        foundation,
+        length: tp.length,
+        rail: ly.rail,
+        slab: ly.slab,
+        pad_props: ly.pads,
+        foundation: ly.foundation,
         stations,
         rail_dofs,
         slab_dofs,
@@ -429,9 +449,9 @@ fn build(tp: &TrackParams) -> Result<Track, SolverError> {
         rail_ends,
         end_kind: tp.ends.kind,
         ndof,
-        k,
-        m,
-        c,
+        k: mx.k,
+        m: mx.m,
+        c: mx.c,
         fixed,
         is_fixed,
     })
@@ -443,17 +463,6 @@ pub(crate) fn add_combination(a: &mut SymBanded, c: &[(usize, f64)], v: f64) {
     for (i, &(di, ci)) in c.iter().enumerate() {
         for &(dj, cj) in &c[..=i] {
             a.add(di, dj, v * ci * cj);
-        }
-    }
-}
-
-fn add_semi(k: &mut SymBanded, m: &mut SymBanded, c: &mut SymBanded, d: [usize; 2], e: &SemiInfinite) {
-    let (ke, me, ce) = (e.stiffness(), e.mass(), e.damping());
-    for r in 0..2 {
-        for s in 0..=r {
-            k.add(d[r], d[s], ke[r][s]);
-            m.add(d[r], d[s], me[r][s]);
-            c.add(d[r], d[s], ce[r][s]);
         }
     }
 }
@@ -553,10 +562,10 @@ impl Track {
         }
         for (i, &x) in self.stations.iter().enumerate() {
             if x >= a - MERGE_TOL && x <= b + MERGE_TOL {
-                let (l, r) = self.slab_dofs[i];
-                v.push(l[0]);
-                if r != l {
-                    v.push(r[0]);
+                let SlabNodes { left, right } = self.slab_dofs[i];
+                v.push(left[0]);
+                if right != left {
+                    v.push(right[0]);
                 }
             }
         }

@@ -140,7 +140,7 @@ pub fn execute(study: &Study, run: &Run) -> (Result<Results, String>, f64) {
 pub fn cost(study: &Study, run: &Run) -> f64 {
     std::panic::catch_unwind(AssertUnwindSafe(|| {
         let model = study.model_of(run).ok()?.validate().ok()?;
-        Some(model.solver.steps as f64 * model.track.ndof as f64)
+        Some(model.solver().steps() as f64 * model.track().ndof() as f64)
     }))
     .ok()
     .flatten()

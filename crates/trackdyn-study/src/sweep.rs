@@ -155,9 +155,8 @@ impl Study {
         if let Some(outputs) = &spec.outputs {
             check_outputs(outputs)?;
         }
-        let schema = serde_json::to_value(schemars::schema_for!(ModelParams)).unwrap_or(Value::Null);
         for p in &mut parameters {
-            p.unit = unit_of(&schema, &p.path);
+            p.unit = trackdyn_solver::params::unit_of(&p.path).map(str::to_string);
         }
         let mut runs = Vec::with_capacity(assignments.len());
         let mut seen: HashMap<RunId, usize> = HashMap::with_capacity(assignments.len());

@@ -48,7 +48,7 @@ pub fn run(a: Args) -> anyhow::Result<ExitCode> {
     if let (Some(p), Some(h)) = (&a.history, &out.history) {
         let meta = vec![
             ("trackdyn.version".to_string(), env!("CARGO_PKG_VERSION").to_string()),
-            ("trackdyn.model".to_string(), serde_json::to_string(&model.params)?),
+            ("trackdyn.model".to_string(), serde_json::to_string(&model.params())?),
         ];
         trackdyn_study::history::write_history(p, h, &meta)
             .map_err(|e| anyhow::anyhow!("writing {}: {e}", p.display()))?;

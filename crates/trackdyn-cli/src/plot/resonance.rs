@@ -108,7 +108,7 @@ mod tests {
         let r = estimate(&model, &[]).unwrap().unwrap();
         let m = markers(&[(String::new(), r)]);
         let xs: Vec<f64> = m.iter().map(|m| (m.x * 100.0).round() / 100.0).collect();
-        // The report's eq. 5–7 values (DESIGN §1): 37.17, 74.33, 111.50 m/s.
+        // The report's eq. 5–7 values (docs/architecture.md, "Loaded-track resonance"): 37.17, 74.33, 111.50 m/s.
         assert_eq!(xs, [37.17, 74.33, 111.5]);
         assert_eq!(m[0].label, "n=1: 37.2 m/s");
     }

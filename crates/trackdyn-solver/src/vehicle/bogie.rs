@@ -8,7 +8,7 @@
 //! Static loads: the carried load (car-body share) and the frame weight at the centre, split
 //! equally between the two wheelsets, plus each wheelset's own weight.
 
-use super::{BodyRole, Builder, Dof, DofKind};
+use super::{Body, BodyRole, Builder, Dof, DofKind};
 use crate::error::Checker;
 use crate::params::BogieParams;
 
@@ -26,7 +26,6 @@ pub(crate) fn check(ck: &mut Checker, path: &str, b: &BogieParams) {
 /// Add a bogie of vehicle `vehicle` with its centre `centre` [m] behind the train front,
 /// carrying the static load `load` [N] at its centre; its body DOFs are named `name` and
 /// `{name}_pitch`. Returns the frame's bounce DOF.
-#[allow(clippy::too_many_arguments)]
 pub(crate) fn add(
     b: &mut Builder,
     vehicle: usize,
@@ -34,15 +33,17 @@ pub(crate) fn add(
     centre: f64,
     g: f64,
     name: String,
-    role: BodyRole,
     load: f64,
 ) -> Dof {
+    let role = BodyRole::Bogie;
     let a = 0.5 * p.wheelbase;
     let front = b.wheel(centre - a, p.wheel_mass, p.wheel_mass * g);
     let rear = b.wheel(centre + a, p.wheel_mass, p.wheel_mass * g);
     let wheels = [front, rear];
-    let z = b.body(vehicle, DofKind::Bounce, role, name.clone(), p.mass, load + p.mass * g, &wheels);
-    let theta = b.body(vehicle, DofKind::Pitch, role, format!("{name}_pitch"), p.pitch_inertia, 0.0, &wheels);
+    let pitch_name = format!("{name}_pitch");
+    let z = b.body(Body { vehicle, kind: DofKind::Bounce, role, name, mass: p.mass, load: load + p.mass * g }, &wheels);
+    let pitch = Body { vehicle, kind: DofKind::Pitch, role, name: pitch_name, mass: p.pitch_inertia, load: 0.0 };
+    let theta = b.body(pitch, &wheels);
     b.spring(p.primary_stiffness, p.primary_damping, vec![(z, 1.0), (theta, a), (front, -1.0)]);
     b.spring(p.primary_stiffness, p.primary_damping, vec![(z, 1.0), (theta, -a), (rear, -1.0)]);
     z

@@ -183,6 +183,10 @@ impl TrainSystem {
     }
 }
 
+/// Most cars in one consist: a 25 km train of 25 m cars, beyond any real one; checked before
+/// the cars are assembled, so that a huge count is refused and not allocated.
+pub const MAX_CARS: u32 = 1000;
+
 /// A DOF of the train while it is being assembled.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) enum Dof {
@@ -190,6 +194,17 @@ pub(crate) enum Dof {
     Body(usize),
     /// Wheel by global index.
     Wheel(usize),
+}
+
+/// A body DOF being added: of vehicle `vehicle`, with mass (or pitch inertia) `mass` [kg,
+/// kg·m²] and static load `load` [N, N·m].
+pub(crate) struct Body {
+    pub(crate) vehicle: usize,
+    pub(crate) kind: DofKind,
+    pub(crate) role: BodyRole,
+    pub(crate) name: String,
+    pub(crate) mass: f64,
+    pub(crate) load: f64,
 }
 
 /// Incremental builder used by each vehicle kind: bodies, wheels, and spring–dashpots between
@@ -214,18 +229,9 @@ impl Builder {
         self.vehicles.len()
     }
 
-    /// A body DOF of vehicle `vehicle` with mass (or inertia) `mass` and static load `load`.
-    #[allow(clippy::too_many_arguments)]
-    pub(crate) fn body(
-        &mut self,
-        vehicle: usize,
-        kind: DofKind,
-        role: BodyRole,
-        name: String,
-        mass: f64,
-        load: f64,
-        wheels: &[Dof],
-    ) -> Dof {
+    /// A body DOF located by `wheels` (their mean position).
+    pub(crate) fn body(&mut self, body: Body, wheels: &[Dof]) -> Dof {
+        let Body { vehicle, kind, role, name, mass, load } = body;
         let wheels = wheels
             .iter()
             .map(|d| match d {
@@ -302,17 +308,132 @@ impl Builder {
     }
 }
 
-/// The validated train.
+/// The validated train. Built only by [`TrainParams::validate`]; read through its accessors.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Train {
+    pub(crate) speed: f64,
+    pub(crate) start_position: f64,
+    pub(crate) system: TrainSystem,
+    pub(crate) static_loads: Vec<f64>,
+}
+
+impl Train {
     /// Speed V [m/s].
-    pub speed: f64,
+    pub fn speed(&self) -> f64 {
+        self.speed
+    }
     /// Position of the train front at t = 0 [m].
-    pub start_position: f64,
+    pub fn start_position(&self) -> f64 {
+        self.start_position
+    }
     /// The assembled vehicles.
-    pub system: TrainSystem,
+    pub fn system(&self) -> &TrainSystem {
+        &self.system
+    }
     /// Static wheel loads on a rigid track [N].
-    pub static_loads: Vec<f64>,
+    pub fn static_loads(&self) -> &[f64] {
+        &self.static_loads
+    }
+}
+
+/// Check vehicle `vi` of `train.vehicles` (errors name `{vpath}.field`) and add it to the
+/// train, gravity `g` [m/s²] turning its masses into loads.
+fn add_vehicle(b: &mut Builder, ck: &mut Checker, vpath: &str, vi: usize, v: &VehicleParams, g: f64) {
+    let p = |f: &str| format!("{vpath}.{f}");
+    let (w0, q0) = b.counts();
+    match v {
+        VehicleParams::MovingForce { offset, load } => {
+            ck.non_negative(&p("offset"), *offset);
+            ck.positive(&p("load"), *load);
+            b.wheel(*offset, 0.0, *load);
+            b.close_vehicle("moving_force", vi, *offset, w0, q0);
+        }
+        VehicleParams::MovingMass { offset, mass } => {
+            ck.non_negative(&p("offset"), *offset);
+            ck.positive(&p("mass"), *mass);
+            b.wheel(*offset, *mass, mass * g);
+            b.close_vehicle("moving_mass", vi, *offset, w0, q0);
+        }
+        VehicleParams::SprungMass { offset, load, sprung_mass, stiffness, damping, wheel_mass } => {
+            ck.non_negative(&p("offset"), *offset);
+            ck.non_negative(&p("load"), *load);
+            ck.positive(&p("sprung_mass"), *sprung_mass);
+            ck.positive(&p("stiffness"), *stiffness);
+            ck.non_negative(&p("damping"), *damping);
+            ck.non_negative(&p("wheel_mass"), *wheel_mass);
+            let n = b.next_vehicle();
+            let w = b.wheel(*offset, *wheel_mass, wheel_mass * g);
+            let body = Body {
+                vehicle: n,
+                kind: DofKind::Bounce,
+                role: BodyRole::Sprung,
+                name: format!("vehicle_{n}_sprung"),
+                mass: *sprung_mass,
+                load: load + sprung_mass * g,
+            };
+            let z = b.body(body, &[w]);
+            b.spring(*stiffness, *damping, vec![(z, 1.0), (w, -1.0)]);
+            b.close_vehicle("sprung_mass", vi, *offset, w0, q0);
+        }
+        VehicleParams::Bogie {
+            offset,
+            load,
+            mass,
+            pitch_inertia,
+            wheelbase,
+            primary_stiffness,
+            primary_damping,
+            wheel_mass,
+        } => {
+            ck.non_negative(&p("offset"), *offset);
+            ck.non_negative(&p("load"), *load);
+            let bp = crate::params::BogieParams {
+                mass: *mass,
+                pitch_inertia: *pitch_inertia,
+                wheelbase: *wheelbase,
+                primary_stiffness: *primary_stiffness,
+                primary_damping: *primary_damping,
+                wheel_mass: *wheel_mass,
+            };
+            bogie::check(ck, vpath, &bp);
+            let n = b.next_vehicle();
+            let centre = offset + 0.5 * wheelbase;
+            bogie::add(b, n, &bp, centre, g, format!("vehicle_{n}_bogie"), *load);
+            b.close_vehicle("bogie", vi, *offset, w0, q0);
+        }
+        VehicleParams::Car(car) => {
+            if car::check(ck, vpath, car) {
+                car::add(b, car, car.offset, g);
+                b.close_vehicle("car", vi, car.offset, w0, q0);
+            }
+        }
+        VehicleParams::Consist { count, car } => {
+            let in_range = (1..=MAX_CARS).contains(count);
+            if !in_range {
+                ck.push(&p("count"), &format!("must be an integer in 1..={MAX_CARS}"), count);
+            }
+            if car::check(ck, &p("car"), car) && in_range {
+                for k in 0..*count {
+                    let (w0, q0) = b.counts();
+                    let front = car.offset + f64::from(k) * car.length;
+                    car::add(b, car, front, g);
+                    b.close_vehicle("car", vi, front, w0, q0);
+                }
+            }
+        }
+        VehicleParams::HslmA { offset, number } => {
+            ck.non_negative(&p("offset"), *offset);
+            match hslm::HslmA::number(*number) {
+                Some(t) => {
+                    for x in t.axle_offsets() {
+                        b.wheel(offset + x, 0.0, t.point_force);
+                    }
+                    b.close_vehicle("hslm_a", vi, *offset, w0, q0);
+                }
+                None => ck.push(&p("number"), "must be an integer in 1..=10 (HSLM-A1 … HSLM-A10)", number),
+            }
+        }
+    }
 }
 
 impl TrainParams {
@@ -328,101 +449,7 @@ impl TrainParams {
         let g = self.gravity;
         let mut b = Builder::default();
         for (vi, v) in self.vehicles.iter().enumerate() {
-            let vpath = format!("{path}.vehicles[{vi}]");
-            let p = |f: &str| format!("{vpath}.{f}");
-            let (w0, q0) = b.counts();
-            match v {
-                VehicleParams::MovingForce { offset, load } => {
-                    ck.non_negative(&p("offset"), *offset);
-                    ck.positive(&p("load"), *load);
-                    b.wheel(*offset, 0.0, *load);
-                    b.close_vehicle("moving_force", vi, *offset, w0, q0);
-                }
-                VehicleParams::MovingMass { offset, mass } => {
-                    ck.non_negative(&p("offset"), *offset);
-                    ck.positive(&p("mass"), *mass);
-                    b.wheel(*offset, *mass, mass * g);
-                    b.close_vehicle("moving_mass", vi, *offset, w0, q0);
-                }
-                VehicleParams::SprungMass { offset, load, sprung_mass, stiffness, damping, wheel_mass } => {
-                    ck.non_negative(&p("offset"), *offset);
-                    ck.non_negative(&p("load"), *load);
-                    ck.positive(&p("sprung_mass"), *sprung_mass);
-                    ck.positive(&p("stiffness"), *stiffness);
-                    ck.non_negative(&p("damping"), *damping);
-                    ck.non_negative(&p("wheel_mass"), *wheel_mass);
-                    let n = b.next_vehicle();
-                    let w = b.wheel(*offset, *wheel_mass, wheel_mass * g);
-                    let z = b.body(
-                        n,
-                        DofKind::Bounce,
-                        BodyRole::Sprung,
-                        format!("vehicle_{n}_sprung"),
-                        *sprung_mass,
-                        load + sprung_mass * g,
-                        &[w],
-                    );
-                    b.spring(*stiffness, *damping, vec![(z, 1.0), (w, -1.0)]);
-                    b.close_vehicle("sprung_mass", vi, *offset, w0, q0);
-                }
-                VehicleParams::Bogie {
-                    offset,
-                    load,
-                    mass,
-                    pitch_inertia,
-                    wheelbase,
-                    primary_stiffness,
-                    primary_damping,
-                    wheel_mass,
-                } => {
-                    ck.non_negative(&p("offset"), *offset);
-                    ck.non_negative(&p("load"), *load);
-                    let bp = crate::params::BogieParams {
-                        mass: *mass,
-                        pitch_inertia: *pitch_inertia,
-                        wheelbase: *wheelbase,
-                        primary_stiffness: *primary_stiffness,
-                        primary_damping: *primary_damping,
-                        wheel_mass: *wheel_mass,
-                    };
-                    bogie::check(&mut ck, &vpath, &bp);
-                    let n = b.next_vehicle();
-                    let centre = offset + 0.5 * wheelbase;
-                    bogie::add(&mut b, n, &bp, centre, g, format!("vehicle_{n}_bogie"), BodyRole::Bogie, *load);
-                    b.close_vehicle("bogie", vi, *offset, w0, q0);
-                }
-                VehicleParams::Car(car) => {
-                    if car::check(&mut ck, &vpath, car) {
-                        car::add(&mut b, car, car.offset, g);
-                        b.close_vehicle("car", vi, car.offset, w0, q0);
-                    }
-                }
-                VehicleParams::Consist { count, car } => {
-                    if *count < 1 {
-                        ck.push(&p("count"), "must be an integer >= 1", count);
-                    }
-                    if car::check(&mut ck, &p("car"), car) {
-                        for k in 0..*count {
-                            let (w0, q0) = b.counts();
-                            let front = car.offset + f64::from(k) * car.length;
-                            car::add(&mut b, car, front, g);
-                            b.close_vehicle("car", vi, front, w0, q0);
-                        }
-                    }
-                }
-                VehicleParams::HslmA { offset, number } => {
-                    ck.non_negative(&p("offset"), *offset);
-                    match hslm::HslmA::number(*number) {
-                        Some(t) => {
-                            for x in t.axle_offsets() {
-                                b.wheel(offset + x, 0.0, t.point_force);
-                            }
-                            b.close_vehicle("hslm_a", vi, *offset, w0, q0);
-                        }
-                        None => ck.push(&p("number"), "must be an integer in 1..=10 (HSLM-A1 … HSLM-A10)", number),
-                    }
-                }
-            }
+            add_vehicle(&mut b, &mut ck, &format!("{path}.vehicles[{vi}]"), vi, v, g);
         }
         ck.finish()?;
         let system = b.finish();
