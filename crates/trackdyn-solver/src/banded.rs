@@ -171,11 +171,11 @@ impl SymBanded {
 /// `rows[r]` holds the entries `vals[ptr[r]..ptr[r + 1]]` in the columns `cols[..]`, ascending.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SparseRows {
-    n: usize,
-    rows: Vec<usize>,
-    ptr: Vec<usize>,
-    cols: Vec<usize>,
-    vals: Vec<f64>,
+    pub(crate) n: usize,
+    pub(crate) rows: Vec<usize>,
+    pub(crate) ptr: Vec<usize>,
+    pub(crate) cols: Vec<usize>,
+    pub(crate) vals: Vec<f64>,
 }
 
 impl SparseRows {
@@ -211,11 +211,11 @@ impl SparseRows {
 /// The LDLᵀ factor of a [`SymBanded`] matrix.
 #[derive(Debug, Clone)]
 pub struct BandedLdlt {
-    n: usize,
-    b: usize,
-    l: Vec<f64>,
-    lt: Vec<f64>,
-    dinv: Vec<f64>,
+    pub(crate) n: usize,
+    pub(crate) b: usize,
+    pub(crate) l: Vec<f64>,
+    pub(crate) lt: Vec<f64>,
+    pub(crate) dinv: Vec<f64>,
 }
 
 /// A vector that is zero outside `start .. start + values.len()`.

@@ -44,6 +44,7 @@ pub mod dense;
 pub mod element;
 mod error;
 pub mod interaction;
+pub mod lanes;
 mod model;
 pub mod observe;
 pub mod params;

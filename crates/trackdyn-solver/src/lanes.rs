@@ -1,0 +1,525 @@
+//! Lanes: several right-hand sides that share one operator, advanced in one pass.
+//!
+//! Runs that share the track operator Â = K + a₁C + a₀M (same track, same time step, same
+//! integrator) can share each pass over its banded factor: a [`LaneBlock`] holds one vector
+//! per run ("lane"), interleaved by row, so that one SIMD instruction does a row's work for
+//! several lanes and the factor is read once for all of them.
+//!
+//! **Bit-identity.** Each lane of [`BandedLdlt::solve_lanes`] is bitwise equal to
+//! [`BandedLdlt::solve_in_place`] of that lane alone, and each lane of
+//! [`SparseRows::mul_lanes`] / [`SparseRows::mul_add_lanes`] to [`SparseRows::mul`] /
+//! [`SparseRows::mul_add`]: the lane kernels do, per lane, the same IEEE operations in the same
+//! order as the scalar kernels (the same partial sums of the far band terms, separate
+//! multiplies and adds, never a fused multiply-add). A run's results therefore never depend on
+//! its batch-mates, nor on the instruction set: every [`SimdLevel`] gives the same bits.
+//!
+//! **Instruction set.** The level is detected at run time ([`SimdLevel::detect`]) and the
+//! kernels are compiled for each level through `pulp`, in safe code: AVX-512 (8 doubles per
+//! instruction), AVX2 (4), SSE4.2 (2) or scalar code.
+//!
+//! **Time-step grid.** [`grid_time_step`] rounds a time step down onto the geometric grid
+//! 2^(−k/16) s, so that runs whose automatic steps differ by less than 4.4 % can share one.
+
+use crate::banded::{BandedLdlt, SparseRows};
+use pulp::{Simd, WithSimd};
+
+/// An instruction-set level of the lane kernels.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum SimdLevel {
+    /// Scalar code, one lane per instruction (every CPU).
+    Scalar,
+    /// x86-64-v2 (SSE up to 4.2): 2 doubles per instruction.
+    Sse,
+    /// x86-64-v3 (AVX2, FMA): 4 doubles per instruction.
+    Avx2,
+    /// x86-64-v4 (AVX-512 F, BW, CD, DQ, VL): 8 doubles per instruction.
+    Avx512,
+}
+
+impl SimdLevel {
+    /// Every level, narrowest first.
+    pub const ALL: [SimdLevel; 4] = [SimdLevel::Scalar, SimdLevel::Sse, SimdLevel::Avx2, SimdLevel::Avx512];
+
+    /// The widest level this CPU runs.
+    pub fn detect() -> SimdLevel {
+        Self::ALL.into_iter().rev().find(|l| l.is_available()).unwrap_or(SimdLevel::Scalar)
+    }
+
+    /// The levels this CPU runs, narrowest first.
+    pub fn available() -> Vec<SimdLevel> {
+        Self::ALL.into_iter().filter(|l| l.is_available()).collect()
+    }
+
+    /// Whether this CPU runs the level.
+    pub fn is_available(self) -> bool {
+        #[cfg(any(target_arch = "x86", target_arch = "x86_64"))]
+        {
+            use pulp::x86::{V2, V3, V4};
+            match self {
+                SimdLevel::Scalar => true,
+                SimdLevel::Sse => V2::try_new().is_some(),
+                SimdLevel::Avx2 => V3::try_new().is_some(),
+                SimdLevel::Avx512 => V4::try_new().is_some(),
+            }
+        }
+        #[cfg(not(any(target_arch = "x86", target_arch = "x86_64")))]
+        {
+            self == SimdLevel::Scalar
+        }
+    }
+
+    /// Doubles per instruction.
+    pub fn width(self) -> usize {
+        match self {
+            SimdLevel::Scalar => 1,
+            SimdLevel::Sse => 2,
+            SimdLevel::Avx2 => 4,
+            SimdLevel::Avx512 => 8,
+        }
+    }
+
+    /// A short name ("avx512", "avx2", "sse4.2", "scalar").
+    pub fn name(self) -> &'static str {
+        match self {
+            SimdLevel::Scalar => "scalar",
+            SimdLevel::Sse => "sse4.2",
+            SimdLevel::Avx2 => "avx2",
+            SimdLevel::Avx512 => "avx512",
+        }
+    }
+}
+
+/// Run `op` compiled for `level` (scalar code where the CPU lacks it: every level gives the
+/// same bits, and a block's stride is a multiple of every narrower width).
+fn dispatch<Op: WithSimd>(level: SimdLevel, op: Op) -> Op::Output {
+    #[cfg(any(target_arch = "x86", target_arch = "x86_64"))]
+    {
+        use pulp::x86::{V2, V3, V4};
+        match level {
+            SimdLevel::Avx512 => {
+                if let Some(s) = V4::try_new() {
+                    return Simd::vectorize(s, op);
+                }
+            }
+            SimdLevel::Avx2 => {
+                if let Some(s) = V3::try_new() {
+                    return Simd::vectorize(s, op);
+                }
+            }
+            SimdLevel::Sse => {
+                if let Some(s) = V2::try_new() {
+                    return Simd::vectorize(s, op);
+                }
+            }
+            SimdLevel::Scalar => {}
+        }
+    }
+    #[cfg(not(any(target_arch = "x86", target_arch = "x86_64")))]
+    let _ = level;
+    Simd::vectorize(pulp::Scalar::new(), op)
+}
+
+/// `lanes` vectors of length `n`, interleaved by row: entry i of lane l is at
+/// `data[i·stride + l]`, with `stride` the lane count rounded up to the level's width. The
+/// padding lanes are zero on creation and carry no meaning; the kernels compute them along.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LaneBlock {
+    n: usize,
+    lanes: usize,
+    stride: usize,
+    level: SimdLevel,
+    data: Vec<f64>,
+}
+
+impl LaneBlock {
+    /// A zero block for the detected level.
+    pub fn zeros(n: usize, lanes: usize) -> LaneBlock {
+        Self::zeros_at(n, lanes, SimdLevel::detect()).expect("the detected level is available")
+    }
+
+    /// A zero block whose kernels run at `level`; `None` if this CPU lacks the level.
+    pub fn zeros_at(n: usize, lanes: usize, level: SimdLevel) -> Option<LaneBlock> {
+        if !level.is_available() {
+            return None;
+        }
+        let stride = lanes.div_ceil(level.width()) * level.width();
+        Some(LaneBlock { n, lanes, stride, level, data: vec![0.0; n * stride] })
+    }
+
+    /// Length of each vector.
+    pub fn n(&self) -> usize {
+        self.n
+    }
+
+    /// Number of lanes.
+    pub fn lanes(&self) -> usize {
+        self.lanes
+    }
+
+    /// The level the kernels run at.
+    pub fn level(&self) -> SimdLevel {
+        self.level
+    }
+
+    /// Entry `i` of lane `lane`.
+    pub fn get(&self, i: usize, lane: usize) -> f64 {
+        assert!(lane < self.lanes, "lane {lane} of {}", self.lanes);
+        self.data[i * self.stride + lane]
+    }
+
+    /// Set entry `i` of lane `lane`.
+    pub fn set(&mut self, i: usize, lane: usize, v: f64) {
+        assert!(lane < self.lanes, "lane {lane} of {}", self.lanes);
+        self.data[i * self.stride + lane] = v;
+    }
+
+    /// Row `i`: entry i of every lane.
+    pub fn row(&self, i: usize) -> &[f64] {
+        &self.data[i * self.stride..i * self.stride + self.lanes]
+    }
+
+    /// Row `i`, mutable.
+    pub fn row_mut(&mut self, i: usize) -> &mut [f64] {
+        &mut self.data[i * self.stride..i * self.stride + self.lanes]
+    }
+
+    /// Copy `values` (length n) into lane `lane`.
+    pub fn set_lane(&mut self, lane: usize, values: &[f64]) {
+        assert!(lane < self.lanes && values.len() == self.n, "set_lane: lane {lane}, {} values", values.len());
+        for (i, v) in values.iter().enumerate() {
+            self.data[i * self.stride + lane] = *v;
+        }
+    }
+
+    /// Copy lane `lane` into `out` (length n).
+    pub fn copy_lane(&self, lane: usize, out: &mut [f64]) {
+        assert!(lane < self.lanes && out.len() == self.n, "copy_lane: lane {lane}, {} values", out.len());
+        for (i, v) in out.iter_mut().enumerate() {
+            *v = self.data[i * self.stride + lane];
+        }
+    }
+
+    /// Lane `lane` as a vector.
+    pub fn lane(&self, lane: usize) -> Vec<f64> {
+        let mut out = vec![0.0; self.n];
+        self.copy_lane(lane, &mut out);
+        out
+    }
+
+    fn same_shape(&self, other: &LaneBlock) -> bool {
+        (self.lanes, self.stride, self.level) == (other.lanes, other.stride, other.level)
+    }
+}
+
+impl BandedLdlt {
+    /// Solve A·x = rhs in place for every lane of `x`: each lane is bitwise equal to
+    /// [`BandedLdlt::solve_in_place`] of that lane.
+    ///
+    /// # Panics
+    /// If the block's length is not the order of the matrix.
+    pub fn solve_lanes(&self, x: &mut LaneBlock) {
+        assert_eq!(x.n, self.n, "solve_lanes: vectors of length {} for order {}", x.n, self.n);
+        let (level, stride) = (x.level, x.stride);
+        dispatch(level, LaneSolve { f: self, data: &mut x.data, stride });
+    }
+}
+
+impl SparseRows {
+    /// y = A·x for every lane (overwrites y); each lane bitwise equal to [`SparseRows::mul`].
+    ///
+    /// # Panics
+    /// If the blocks are shorter than the order or differ in lanes or level.
+    pub fn mul_lanes(&self, x: &LaneBlock, y: &mut LaneBlock) {
+        assert!(y.n >= self.n, "mul_lanes: vectors shorter than the order {}", self.n);
+        let stride = y.stride;
+        y.data[..self.n * stride].fill(0.0);
+        self.mul_add_lanes(x, y);
+    }
+
+    /// y += A·x for every lane; each lane bitwise equal to [`SparseRows::mul_add`].
+    ///
+    /// # Panics
+    /// If the blocks are shorter than the order or differ in lanes or level.
+    pub fn mul_add_lanes(&self, x: &LaneBlock, y: &mut LaneBlock) {
+        assert!(x.n >= self.n && y.n >= self.n, "mul_add_lanes: vectors shorter than the order {}", self.n);
+        assert!(x.same_shape(y), "mul_add_lanes: blocks of different lanes or level");
+        let (level, stride) = (x.level, x.stride);
+        dispatch(level, LaneMulAdd { a: self, x: &x.data, y: &mut y.data, stride });
+    }
+}
+
+/// The starting value of `Iterator::sum` for f64 (−0.0 in current Rust): the scalar product
+/// starts its row sums there, and so must the lane kernel for equal signs of zero.
+fn sum_start() -> f64 {
+    std::iter::empty::<f64>().sum()
+}
+
+struct LaneMulAdd<'a> {
+    a: &'a SparseRows,
+    x: &'a [f64],
+    y: &'a mut [f64],
+    stride: usize,
+}
+
+impl WithSimd for LaneMulAdd<'_> {
+    type Output = ();
+
+    #[inline(always)]
+    fn with_simd<S: Simd>(self, simd: S) {
+        let LaneMulAdd { a, x, y, stride } = self;
+        let nc = stride / S::F64_LANES;
+        let (xv, _) = S::as_simd_f64s(x);
+        let (yv, _) = S::as_mut_simd_f64s(y);
+        let start = simd.splat_f64s(sum_start());
+        for (r, &i) in a.rows.iter().enumerate() {
+            let (p0, p1) = (a.ptr[r], a.ptr[r + 1]);
+            for c in 0..nc {
+                let mut s = start;
+                for p in p0..p1 {
+                    s = simd.add_f64s(s, simd.mul_f64s(simd.splat_f64s(a.vals[p]), xv[a.cols[p] * nc + c]));
+                }
+                yv[i * nc + c] = simd.add_f64s(yv[i * nc + c], s);
+            }
+        }
+    }
+}
+
+struct LaneSolve<'a> {
+    f: &'a BandedLdlt,
+    data: &'a mut [f64],
+    stride: usize,
+}
+
+impl WithSimd for LaneSolve<'_> {
+    type Output = ();
+
+    #[inline(always)]
+    fn with_simd<S: Simd>(self, simd: S) {
+        let LaneSolve { f, data, stride } = self;
+        let k = Kernel { simd, f, nc: stride / S::F64_LANES };
+        let (v, _) = S::as_mut_simd_f64s(data);
+        let (n, b) = (f.n, f.b);
+        k.forward_short_rows(v, b.min(n));
+        macro_rules! fixed {
+            ($($bb:literal),*) => {
+                match (b, k.nc) {
+                    $(($bb, 1) => k.interior_fixed::<$bb, { $bb + 1 }, 1>(v),)*
+                    $(($bb, 2) => k.interior_fixed::<$bb, { $bb + 1 }, 2>(v),)*
+                    $(($bb, _) => k.interior::<$bb, { $bb + 1 }>(v),)*
+                    _ => k.interior_any(v),
+                }
+            };
+        }
+        if n > b {
+            fixed!(1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16);
+        } else {
+            k.back_short_rows(v, 0);
+        }
+    }
+}
+
+/// The substitution passes of [`BandedLdlt::solve_in_place`] on lane vectors: row i, chunk c
+/// of a block is `v[i·nc + c]`. Each function mirrors its scalar counterpart in banded.rs
+/// operation by operation.
+struct Kernel<'a, S: Simd> {
+    simd: S,
+    f: &'a BandedLdlt,
+    nc: usize,
+}
+
+impl<S: Simd> Kernel<'_, S> {
+    /// x[i] − a·y, as the scalar `s -= a * y`.
+    #[inline(always)]
+    fn sub_prod(&self, s: S::f64s, a: S::f64s, y: S::f64s) -> S::f64s {
+        self.simd.sub_f64s(s, self.simd.mul_f64s(a, y))
+    }
+
+    /// Far terms Σ_{k=2..B} a[k]·v(k) in four partial sums, as `far4` in banded.rs.
+    #[inline(always)]
+    fn far4<const W: usize>(&self, a: &[S::f64s; W], v: impl Fn(usize) -> S::f64s) -> S::f64s {
+        let simd = self.simd;
+        let mut acc = [simd.splat_f64s(0.0); 4];
+        for k in 2..W {
+            acc[k % 4] = simd.add_f64s(acc[k % 4], simd.mul_f64s(a[k], v(k)));
+        }
+        simd.add_f64s(simd.add_f64s(acc[0], acc[1]), simd.add_f64s(acc[2], acc[3]))
+    }
+
+    /// The first `rows` forward rows, whose bands are cut short by the start of the matrix.
+    #[inline(always)]
+    fn forward_short_rows(&self, v: &mut [S::f64s], rows: usize) {
+        let (w, nc) = (self.f.b + 1, self.nc);
+        for i in 0..rows {
+            let row = &self.f.l[i * w..(i + 1) * w];
+            for c in 0..nc {
+                let mut s = v[i * nc + c];
+                for k in (1..=i).rev() {
+                    s = self.sub_prod(s, self.simd.splat_f64s(row[k]), v[(i - k) * nc + c]);
+                }
+                v[i * nc + c] = s;
+            }
+        }
+    }
+
+    /// D z = y, Lᵀ x = z for the rows `from..n` (backwards), as `back_short_rows`.
+    #[inline(always)]
+    fn back_short_rows(&self, v: &mut [S::f64s], from: usize) {
+        let (n, w, nc) = (self.f.n, self.f.b + 1, self.nc);
+        for i in (from..n).rev() {
+            let col = &self.f.lt[i * w..(i + 1) * w];
+            let d = self.simd.splat_f64s(self.f.dinv[i]);
+            for c in 0..nc {
+                let mut s = self.simd.mul_f64s(v[i * nc + c], d);
+                for k in (1..=n - 1 - i).rev() {
+                    s = self.sub_prod(s, self.simd.splat_f64s(col[k]), v[(i + k) * nc + c]);
+                }
+                v[i * nc + c] = s;
+            }
+        }
+    }
+
+    /// The interior forward rows and the backward pass with the bandwidth known at compile
+    /// time, as `interior_solve`.
+    #[inline(always)]
+    fn interior<const B: usize, const W: usize>(&self, v: &mut [S::f64s]) {
+        let (simd, f, nc) = (self.simd, self.f, self.nc);
+        let n = f.n;
+        for i in B..n {
+            let a: [S::f64s; W] = std::array::from_fn(|k| simd.splat_f64s(f.l[i * W + k]));
+            for c in 0..nc {
+                let far = self.far4(&a, |k| v[(i - k) * nc + c]);
+                let s = simd.sub_f64s(v[i * nc + c], far);
+                v[i * nc + c] = self.sub_prod(s, a[1], v[(i - 1) * nc + c]);
+            }
+        }
+        let tail = n - B;
+        self.back_short_rows(v, tail);
+        for i in (0..tail).rev() {
+            let a: [S::f64s; W] = std::array::from_fn(|k| simd.splat_f64s(f.lt[i * W + k]));
+            let d = simd.splat_f64s(f.dinv[i]);
+            for c in 0..nc {
+                let far = self.far4(&a, |k| v[(i + k) * nc + c]);
+                let s = simd.sub_f64s(simd.mul_f64s(v[i * nc + c], d), far);
+                v[i * nc + c] = self.sub_prod(s, a[1], v[(i + 1) * nc + c]);
+            }
+        }
+    }
+
+    /// [`Kernel::interior`] with the number of chunks per row known at compile time too: the
+    /// rows a step reads are then one fixed-size window (no bounds checks in the loop).
+    #[inline(always)]
+    fn interior_fixed<const B: usize, const W: usize, const NC: usize>(&self, v: &mut [S::f64s]) {
+        let (simd, f) = (self.simd, self.f);
+        let n = f.n;
+        let (rows, _) = v.as_chunks_mut::<NC>();
+        for i in B..n {
+            let l: &[f64; W] = f.l[i * W..(i + 1) * W].try_into().expect("row width");
+            let a: [S::f64s; W] = std::array::from_fn(|k| simd.splat_f64s(l[k]));
+            let win: &mut [[S::f64s; NC]; W] = (&mut rows[i - B..=i]).try_into().expect("window");
+            for c in 0..NC {
+                let far = self.far4(&a, |k| win[B - k][c]);
+                let s = simd.sub_f64s(win[B][c], far);
+                win[B][c] = self.sub_prod(s, a[1], win[B - 1][c]);
+            }
+        }
+        let tail = n - B;
+        self.back_short_rows(v, tail);
+        let (rows, _) = v.as_chunks_mut::<NC>();
+        for i in (0..tail).rev() {
+            let l: &[f64; W] = f.lt[i * W..(i + 1) * W].try_into().expect("row width");
+            let a: [S::f64s; W] = std::array::from_fn(|k| simd.splat_f64s(l[k]));
+            let d = simd.splat_f64s(f.dinv[i]);
+            let win: &mut [[S::f64s; NC]; W] = (&mut rows[i..i + W]).try_into().expect("window");
+            for c in 0..NC {
+                let far = self.far4(&a, |k| win[k][c]);
+                let s = simd.sub_f64s(simd.mul_f64s(win[0][c], d), far);
+                win[0][c] = self.sub_prod(s, a[1], win[1][c]);
+            }
+        }
+    }
+
+    /// [`Kernel::interior`] for a bandwidth not specialised at compile time, as
+    /// `interior_solve_any`.
+    #[inline(always)]
+    fn interior_any(&self, v: &mut [S::f64s]) {
+        let (simd, f, nc) = (self.simd, self.f, self.nc);
+        let (n, b, w) = (f.n, f.b, f.b + 1);
+        let splat = |x: f64| simd.splat_f64s(x);
+        for i in b..n {
+            let row = &f.l[i * w..(i + 1) * w];
+            for c in 0..nc {
+                let mut s = v[i * nc + c];
+                for k in (2..=b).rev() {
+                    s = self.sub_prod(s, splat(row[k]), v[(i - k) * nc + c]);
+                }
+                v[i * nc + c] = self.sub_prod(s, splat(row[1]), v[(i - 1) * nc + c]);
+            }
+        }
+        let tail = n - b;
+        for i in (0..n).rev() {
+            let col = &f.lt[i * w..(i + 1) * w];
+            let d = splat(f.dinv[i]);
+            let kmax = if i >= tail { n - 1 - i } else { b };
+            for c in 0..nc {
+                let mut s = simd.mul_f64s(v[i * nc + c], d);
+                for k in (2..=kmax).rev() {
+                    s = self.sub_prod(s, splat(col[k]), v[(i + k) * nc + c]);
+                }
+                if kmax >= 1 {
+                    s = self.sub_prod(s, splat(col[1]), v[(i + 1) * nc + c]);
+                }
+                v[i * nc + c] = s;
+            }
+        }
+    }
+}
+
+/// Grid points per octave of [`grid_time_step`].
+pub const DT_GRID_PER_OCTAVE: u32 = 16;
+
+/// 2^(j/16) for j = 0..16, correctly rounded (computed to 60 digits, then rounded once).
+const OCTAVE: [f64; 16] = [
+    1.0,
+    1.0442737824274138,
+    1.0905077326652577,
+    1.1387886347566916,
+    1.189207115002721,
+    1.241857812073484,
+    1.2968395546510096,
+    1.3542555469368927,
+    std::f64::consts::SQRT_2,
+    1.4768261459394993,
+    1.5422108254079407,
+    1.6104903319492543,
+    1.681792830507429,
+    1.7562521603732995,
+    1.8340080864093424,
+    1.9152065613971474,
+];
+
+/// The time step `dt_s` [s] rounded down onto the geometric grid 2^(−k/16) s (k an integer),
+/// with k its grid index; `None` unless `dt_s` is finite, positive and normal.
+///
+/// The grid point is 2^e·c_j with 2^e the binade of `dt_s` and c_j the largest of the 16
+/// correctly rounded constants 2^(j/16) not above its significand, so the result is exact
+/// and the same on every platform (no `powf`): never above `dt_s`, above
+/// 2^(−1/16)·`dt_s` up to the rounding of c_j (one unit in the last place), unchanged when
+/// applied again, and monotone in `dt_s`. Runs whose automatic steps fall between the same two
+/// grid points share a step, and so an operator.
+pub fn grid_time_step(dt_s: f64) -> Option<(f64, i64)> {
+    if !(dt_s > 0.0 && dt_s.is_normal()) {
+        return None;
+    }
+    let bits = dt_s.to_bits();
+    let biased = (bits >> 52) as i64; // sign bit is 0
+    let e = biased - 1023;
+    let significand = f64::from_bits((bits & ((1u64 << 52) - 1)) | (1023u64 << 52));
+    let j = OCTAVE.iter().rposition(|&c| c <= significand).expect("OCTAVE[0] = 1 is not above a significand");
+    // 2^e exactly: biased exponent in 1..=2046.
+    let scale = f64::from_bits((biased as u64) << 52);
+    let k = -(DT_GRID_PER_OCTAVE as i64 * e + j as i64);
+    Some((OCTAVE[j] * scale, k))
+}
+
+#[cfg(test)]
+mod tests;

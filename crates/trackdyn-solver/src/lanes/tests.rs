@@ -1,0 +1,306 @@
+use super::*;
+use crate::ModelParams;
+use crate::banded::SymBanded;
+use faer::Mat;
+use faer::linalg::solvers::Solve;
+
+/// SplitMix64: a small deterministic generator, so the tests need no random-number crate.
+struct Rng(u64);
+
+impl Rng {
+    fn next_u64(&mut self) -> u64 {
+        self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+        z ^ (z >> 31)
+    }
+
+    /// Uniform in [lo, hi).
+    fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
+        lo + (hi - lo) * (self.next_u64() >> 11) as f64 / (1u64 << 53) as f64
+    }
+}
+
+/// A random symmetric positive definite banded matrix: off-diagonal entries uniform in
+/// [−1, 1) (a quarter of them structural zeros), the diagonal above the row's absolute sum by
+/// 1 to 2 (so the eigenvalues lie in [1, 4b + 2] by Gershgorin), then scaled symmetrically by
+/// factors in [0.5, 2): D·A·D stays SPD with condition number below 16·(4b + 2).
+fn random_spd(rng: &mut Rng, n: usize, b: usize) -> SymBanded {
+    let mut a = SymBanded::zeros(n, b);
+    let mut rowsum = vec![0.0; n];
+    for i in 0..n {
+        for k in 1..=b.min(i) {
+            if rng.next_u64().is_multiple_of(4) {
+                continue;
+            }
+            let v = rng.uniform(-1.0, 1.0);
+            a.add(i, i - k, v);
+            rowsum[i] += v.abs();
+            rowsum[i - k] += v.abs();
+        }
+    }
+    for i in 0..n {
+        a.add(i, i, rowsum[i] + rng.uniform(1.0, 2.0));
+    }
+    let d: Vec<f64> = (0..n).map(|_| rng.uniform(0.5, 2.0)).collect();
+    let mut s = SymBanded::zeros(n, b);
+    for i in 0..n {
+        for j in i.saturating_sub(b)..=i {
+            s.add(i, j, d[i] * a.get(i, j) * d[j]);
+        }
+    }
+    s
+}
+
+fn random_vector(rng: &mut Rng, n: usize) -> Vec<f64> {
+    (0..n).map(|_| rng.uniform(-1.0, 1.0)).collect()
+}
+
+fn block(n: usize, lanes: &[Vec<f64>], level: SimdLevel) -> LaneBlock {
+    let mut x = LaneBlock::zeros_at(n, lanes.len(), level).expect("available level");
+    for (l, v) in lanes.iter().enumerate() {
+        x.set_lane(l, v);
+    }
+    x
+}
+
+fn assert_bitwise(got: &[f64], want: &[f64], what: &str) {
+    for (i, (g, w)) in got.iter().zip(want).enumerate() {
+        assert_eq!(g.to_bits(), w.to_bits(), "{what}, entry {i}: {g:e} vs {w:e}");
+    }
+}
+
+/// Every lane of the lane substitution is bitwise the scalar substitution of that lane alone,
+/// at every level this CPU runs, for every bandwidth the scalar kernel specialises (1..=16)
+/// and two it does not (17, 20), for orders below, at and just above the bandwidth (the
+/// short-row paths) and larger, and for 1..=9 lanes (9 is no multiple of any SIMD width).
+#[test]
+fn lane_solve_is_bitwise_the_scalar_solve() {
+    let mut rng = Rng(1);
+    let levels = SimdLevel::available();
+    for b in (1..=17usize).chain([20]) {
+        for n in [1, b.div_ceil(2), b, b + 1, 3 * b + 5, 97] {
+            let f = random_spd(&mut rng, n, b).ldlt().expect("SPD");
+            for lanes in 1..=9 {
+                let rhs: Vec<Vec<f64>> = (0..lanes).map(|_| random_vector(&mut rng, n)).collect();
+                let want: Vec<Vec<f64>> = rhs
+                    .iter()
+                    .map(|r| {
+                        let mut x = r.clone();
+                        f.solve_in_place(&mut x);
+                        x
+                    })
+                    .collect();
+                for &level in &levels {
+                    let mut x = block(n, &rhs, level);
+                    f.solve_lanes(&mut x);
+                    for l in 0..lanes {
+                        assert_bitwise(&x.lane(l), &want[l], &format!("{level:?} b={b} n={n} lanes={lanes} lane {l}"));
+                    }
+                }
+            }
+        }
+    }
+}
+
+/// The lane solve agrees with faer's dense LU solve. The test matrices have condition numbers
+/// below 16·(4b + 2) ≈ 1100 for b = 17 (see `random_spd`), so two backward-stable solves
+/// agree to about cond·n·ε ≈ 3e-11 in the worst case and to ~1e-14 in practice; 1e-12 of the
+/// solution's largest entry leaves a margin of 100 over the observed differences while
+/// catching any wrong band entry (an O(1) error).
+#[test]
+fn lane_solve_matches_dense_solve() {
+    let mut rng = Rng(2);
+    let level = SimdLevel::detect();
+    for b in [1, 2, 5, 9, 16, 17] {
+        let n = 120;
+        let a = random_spd(&mut rng, n, b);
+        let f = a.ldlt().expect("SPD");
+        let lu = Mat::from_fn(n, n, |i, j| a.get(i, j)).partial_piv_lu();
+        let rhs: Vec<Vec<f64>> = (0..5).map(|_| random_vector(&mut rng, n)).collect();
+        let mut x = block(n, &rhs, level);
+        f.solve_lanes(&mut x);
+        for (l, r) in rhs.iter().enumerate() {
+            let xr = lu.solve(Mat::from_fn(n, 1, |i, _| r[i]));
+            let scale = (0..n).fold(0.0f64, |m, i| m.max(xr[(i, 0)].abs()));
+            for i in 0..n {
+                let err = (x.get(i, l) - xr[(i, 0)]).abs();
+                assert!(err <= 1e-12 * scale, "b={b} lane {l} entry {i}: error {err:e}, scale {scale:e}");
+            }
+        }
+    }
+}
+
+/// The lane products M·x and y + C·x are bitwise the scalar products per lane, including the
+/// signs of zero (zero rows, −0.0 entries, −0.0 in y).
+#[test]
+fn lane_products_are_bitwise_the_scalar_products() {
+    let mut rng = Rng(3);
+    for b in [1, 3, 9, 16] {
+        let n = 4 * b + 11;
+        let mut a = random_spd(&mut rng, n, b);
+        a.fix(n / 2, 0.0); // an empty row and column
+        let sp = a.to_sparse();
+        for lanes in 1..=9 {
+            let vec_with_zeros = |rng: &mut Rng| {
+                let mut v = random_vector(rng, n);
+                v[0] = -0.0;
+                v[n - 1] = 0.0;
+                v
+            };
+            let xs: Vec<Vec<f64>> = (0..lanes).map(|_| vec_with_zeros(&mut rng)).collect();
+            let ys: Vec<Vec<f64>> = (0..lanes).map(|_| vec_with_zeros(&mut rng)).collect();
+            for level in SimdLevel::available() {
+                let x = block(n, &xs, level);
+                let mut y = block(n, &ys, level);
+                sp.mul_add_lanes(&x, &mut y);
+                let mut z = block(n, &ys, level);
+                sp.mul_lanes(&x, &mut z);
+                for l in 0..lanes {
+                    let mut want = ys[l].clone();
+                    sp.mul_add(&xs[l], &mut want);
+                    assert_bitwise(&y.lane(l), &want, &format!("mul_add {level:?} b={b} lanes={lanes}"));
+                    sp.mul(&xs[l], &mut want);
+                    assert_bitwise(&z.lane(l), &want, &format!("mul {level:?} b={b} lanes={lanes}"));
+                }
+            }
+        }
+    }
+}
+
+/// The sign of an all-zero row sum follows the scalar sum's start: with positive entries and
+/// x = y = −0.0, y + A·x is −0.0 exactly when the sum starts at −0.0 as `Iterator::sum` does.
+#[test]
+fn lane_products_keep_the_sign_of_zero_sums() {
+    let mut a = SymBanded::zeros(7, 2);
+    for i in 0..7 {
+        a.add(i, i, 1.0 + i as f64);
+    }
+    let sp = a.to_sparse();
+    let minus_zero = vec![-0.0; 7];
+    let mut want = minus_zero.clone();
+    sp.mul_add(&minus_zero, &mut want);
+    for level in SimdLevel::available() {
+        for lanes in 1..=9 {
+            let xs = vec![minus_zero.clone(); lanes];
+            let x = block(7, &xs, level);
+            let mut y = block(7, &xs, level);
+            sp.mul_add_lanes(&x, &mut y);
+            for l in 0..lanes {
+                assert_bitwise(&y.lane(l), &want, &format!("{level:?} lanes={lanes}"));
+            }
+        }
+    }
+}
+
+/// On the report model's operator Â = K + a₁C + a₀M (2212 rows, half-bandwidth 9, built from
+/// studies/seed-report/model.json through the public API), eight lanes, each the load vector
+/// of a unit wheel load at another position, are bitwise the scalar solves.
+#[test]
+fn report_operator_lanes_are_bitwise_the_scalar_solves() {
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../studies/seed-report/model.json");
+    let text = std::fs::read_to_string(path).expect("report model");
+    let model = ModelParams::from_json_str(&text).expect("parses").validate().expect("validates");
+    let tr = &model.track;
+    let dt = model.solver.dt;
+    let (a0, a1) = (4.0 / (dt * dt), 2.0 / dt);
+    let f = tr.k.combine(1.0, &tr.m, a0).combine(1.0, &tr.c, a1).ldlt().expect("SPD");
+    let n = tr.ndof;
+    let rhs: Vec<Vec<f64>> = (0..8)
+        .map(|l| {
+            let (p, _) = tr.rail_point(10.0 + 7.3 * l as f64, 0);
+            let mut r = vec![0.0; n];
+            for k in 0..4 {
+                r[p.dofs[k]] += p.shape.n[k];
+            }
+            r
+        })
+        .collect();
+    for level in SimdLevel::available() {
+        let mut x = block(n, &rhs, level);
+        f.solve_lanes(&mut x);
+        for (l, r) in rhs.iter().enumerate() {
+            let mut want = r.clone();
+            f.solve_in_place(&mut want);
+            assert_bitwise(&x.lane(l), &want, &format!("{level:?} lane {l}"));
+        }
+    }
+}
+
+#[test]
+fn lane_block_accessors_and_levels() {
+    let levels = SimdLevel::available();
+    assert_eq!(levels[0], SimdLevel::Scalar);
+    assert!(levels.contains(&SimdLevel::detect()));
+    for level in levels {
+        let mut x = LaneBlock::zeros_at(5, 3, level).expect("available");
+        x.set_lane(1, &[1.0, 2.0, 3.0, 4.0, 5.0]);
+        x.set(4, 2, -7.0);
+        assert_eq!(x.lane(1), [1.0, 2.0, 3.0, 4.0, 5.0]);
+        assert_eq!(x.row(4), [0.0, 5.0, -7.0]);
+        assert_eq!(x.lane(0), [0.0; 5]);
+        assert_eq!((x.n(), x.lanes(), x.level()), (5, 3, level));
+    }
+}
+
+/// The table entries are 2^(j/16) to within one unit in the last place of libm's exp2 (an
+/// independent evaluation), and strictly increasing within [1, 2).
+#[test]
+fn octave_table_is_two_to_the_sixteenths() {
+    for (j, &c) in OCTAVE.iter().enumerate() {
+        let r = (j as f64 / 16.0).exp2();
+        assert!((c - r).abs() <= f64::EPSILON * r, "j={j}: {c} vs {r}");
+        assert!((1.0..2.0).contains(&c));
+        if j > 0 {
+            assert!(c > OCTAVE[j - 1]);
+        }
+    }
+}
+
+/// Log-spaced time steps from 1e-7 s to 1 s, each with its neighbours one ulp away, and the
+/// grid points themselves.
+fn sample_steps() -> Vec<f64> {
+    let mut v: Vec<f64> = (0..=7000).map(|i| 10f64.powf(-7.0 + i as f64 / 1000.0)).collect();
+    for k in 0..=16 * 24 {
+        let g = (-(k as f64) / 16.0).exp2();
+        v.extend([g.next_down(), g, g.next_up()]);
+    }
+    v.sort_by(f64::total_cmp);
+    v
+}
+
+/// The grid rounding never rounds up, loses at most a factor 2^(−1/16) (up to the table's
+/// rounding, ~1 ulp: the bound allows 1e-15 relative), is idempotent and monotone, and its
+/// index k agrees with the independent ⌈−16·log₂ dt⌉ away from grid points and with libm's
+/// 2^(−k/16) to 2 ulp.
+#[test]
+fn grid_time_step_rounds_down_onto_the_grid() {
+    let factor = (-1.0f64 / 16.0).exp2();
+    let mut prev = 0.0;
+    for dt in sample_steps() {
+        let (g, k) = grid_time_step(dt).expect("valid step");
+        assert!(g <= dt, "{dt:e} rounded up to {g:e}");
+        assert!(g >= dt * factor * (1.0 - 1e-15), "{dt:e} rounded down too far, to {g:e}");
+        assert_eq!(grid_time_step(g), Some((g, k)), "not idempotent at {dt:e}");
+        assert!(g >= prev, "not monotone at {dt:e}");
+        prev = g;
+        let r = (-(k as f64) / 16.0).exp2();
+        assert!((g - r).abs() <= 2.0 * f64::EPSILON * r, "k={k}: {g:e} vs {r:e}");
+        let x = -16.0 * dt.log2();
+        if (x - x.round()).abs() > 1e-6 {
+            assert_eq!(k, x.ceil() as i64, "index at {dt:e}");
+        }
+    }
+    assert_eq!(grid_time_step(1.0), Some((1.0, 0)));
+    assert_eq!(grid_time_step(0.5), Some((0.5, 16)));
+    assert_eq!(grid_time_step(1.999), Some((OCTAVE[15], -15)));
+    assert_eq!(grid_time_step(2.0), Some((2.0, -16)));
+}
+
+#[test]
+fn grid_time_step_rejects_invalid_steps() {
+    for dt in [0.0, -0.0, -1e-4, f64::NAN, f64::INFINITY, f64::MIN_POSITIVE / 2.0] {
+        assert_eq!(grid_time_step(dt), None, "{dt:e}");
+    }
+}
