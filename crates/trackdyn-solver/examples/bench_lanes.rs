@@ -12,16 +12,17 @@ use trackdyn_solver::ModelParams;
 use trackdyn_solver::banded::{BandedLdlt, SparseRows};
 use trackdyn_solver::lanes::{LaneBlock, SimdLevel};
 
-/// The fastest over `repeats` of the wall time of one call of `f` [µs], each repeat timing
-/// enough calls for about 20 ms: on a shared machine the noise only adds time.
+/// The fastest over `50·repeats` windows of about 1 ms of the wall time of one call of `f`
+/// [µs]: on a shared machine the noise only adds time, and a window that short often runs
+/// without being preempted.
 fn time_us(repeats: usize, mut f: impl FnMut()) -> f64 {
     let t0 = Instant::now();
     let mut calls = 0usize;
-    while t0.elapsed().as_secs_f64() < 0.02 {
+    while t0.elapsed().as_secs_f64() < 1e-3 {
         f();
         calls += 1;
     }
-    let t: Vec<f64> = (0..repeats)
+    (0..50 * repeats)
         .map(|_| {
             let t0 = Instant::now();
             for _ in 0..calls {
@@ -29,8 +30,7 @@ fn time_us(repeats: usize, mut f: impl FnMut()) -> f64 {
             }
             t0.elapsed().as_secs_f64() * 1e6 / calls as f64
         })
-        .collect();
-    t.into_iter().fold(f64::INFINITY, f64::min)
+        .fold(f64::INFINITY, f64::min)
 }
 
 /// Right-hand side number `l`: smooth and nonzero everywhere, different per lane.
@@ -114,8 +114,10 @@ fn main() {
     let s0 = solve_us(&f, n, None, repeats);
     let p0 = product_us(&m, n, None, repeats);
     println!("| scalar (solve_in_place, mul) | - | 1 | {s0:.2} | 1.00 | {p0:.2} | 1.00 |");
-    let mut cases: Vec<(usize, SimdLevel)> = [1, 2, 4, 8].iter().map(|&w| (w, detected)).collect();
-    cases.extend(SimdLevel::available().into_iter().filter(|&l| l != detected).map(|l| (8, l)));
+    // W lanes at the level a block of W lanes gets (the narrowest that holds them), then 8
+    // lanes at every other level.
+    let mut cases: Vec<(usize, SimdLevel)> = [1, 2, 4, 8].iter().map(|&w| (w, SimdLevel::for_lanes(w))).collect();
+    cases.extend(SimdLevel::available().into_iter().filter(|&l| l != SimdLevel::for_lanes(8)).map(|l| (8, l)));
     for (w, level) in cases {
         let s = solve_us(&f, n, Some((w, level)), repeats);
         let p = product_us(&m, n, Some((w, level)), repeats);

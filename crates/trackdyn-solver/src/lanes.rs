@@ -45,6 +45,14 @@ impl SimdLevel {
         Self::ALL.into_iter().rev().find(|l| l.is_available()).unwrap_or(SimdLevel::Scalar)
     }
 
+    /// The narrowest level this CPU runs that holds `lanes` lanes in one vector, else the
+    /// widest: wider vectors would only compute padding. All levels give the same bits.
+    pub fn for_lanes(lanes: usize) -> SimdLevel {
+        let levels = Self::available();
+        let widest = *levels.last().expect("scalar is always available");
+        levels.into_iter().find(|l| l.width() >= lanes).unwrap_or(widest)
+    }
+
     /// The levels this CPU runs, narrowest first.
     pub fn available() -> Vec<SimdLevel> {
         Self::ALL.into_iter().filter(|l| l.is_available()).collect()
@@ -132,9 +140,9 @@ pub struct LaneBlock {
 }
 
 impl LaneBlock {
-    /// A zero block for the detected level.
+    /// A zero block at [`SimdLevel::for_lanes`].
     pub fn zeros(n: usize, lanes: usize) -> LaneBlock {
-        Self::zeros_at(n, lanes, SimdLevel::detect()).expect("the detected level is available")
+        Self::zeros_at(n, lanes, SimdLevel::for_lanes(lanes)).expect("the chosen level is available")
     }
 
     /// A zero block whose kernels run at `level`; `None` if this CPU lacks the level.
@@ -267,19 +275,51 @@ impl WithSimd for LaneMulAdd<'_> {
     #[inline(always)]
     fn with_simd<S: Simd>(self, simd: S) {
         let LaneMulAdd { a, x, y, stride } = self;
-        let nc = stride / S::F64_LANES;
         let (xv, _) = S::as_simd_f64s(x);
         let (yv, _) = S::as_mut_simd_f64s(y);
-        let start = simd.splat_f64s(sum_start());
-        for (r, &i) in a.rows.iter().enumerate() {
-            let (p0, p1) = (a.ptr[r], a.ptr[r + 1]);
-            for c in 0..nc {
-                let mut s = start;
-                for p in p0..p1 {
-                    s = simd.add_f64s(s, simd.mul_f64s(simd.splat_f64s(a.vals[p]), xv[a.cols[p] * nc + c]));
-                }
-                yv[i * nc + c] = simd.add_f64s(yv[i * nc + c], s);
+        match stride / S::F64_LANES {
+            1 => mul_add_fixed::<S, 1>(simd, a, xv, yv),
+            2 => mul_add_fixed::<S, 2>(simd, a, xv, yv),
+            nc => mul_add_any(simd, a, xv, yv, nc),
+        }
+    }
+}
+
+/// The lane product with `NC` vectors per row, as [`SparseRows::mul_add`] per lane: each row
+/// sum starts at [`sum_start`] and adds the products left to right, then adds onto y.
+#[inline(always)]
+fn mul_add_fixed<S: Simd, const NC: usize>(simd: S, a: &SparseRows, x: &[S::f64s], y: &mut [S::f64s]) {
+    let (xr, _) = x.as_chunks::<NC>();
+    let (yr, _) = y.as_chunks_mut::<NC>();
+    let start = simd.splat_f64s(sum_start());
+    for (r, &i) in a.rows.iter().enumerate() {
+        let (p0, p1) = (a.ptr[r], a.ptr[r + 1]);
+        let mut s = [start; NC];
+        for (&j, &v) in a.cols[p0..p1].iter().zip(&a.vals[p0..p1]) {
+            let (av, xj) = (simd.splat_f64s(v), &xr[j]);
+            for c in 0..NC {
+                s[c] = simd.add_f64s(s[c], simd.mul_f64s(av, xj[c]));
             }
+        }
+        let yi = &mut yr[i];
+        for c in 0..NC {
+            yi[c] = simd.add_f64s(yi[c], s[c]);
+        }
+    }
+}
+
+/// [`mul_add_fixed`] for any number of vectors per row.
+#[inline(always)]
+fn mul_add_any<S: Simd>(simd: S, a: &SparseRows, x: &[S::f64s], y: &mut [S::f64s], nc: usize) {
+    let start = simd.splat_f64s(sum_start());
+    for (r, &i) in a.rows.iter().enumerate() {
+        let (p0, p1) = (a.ptr[r], a.ptr[r + 1]);
+        for c in 0..nc {
+            let mut s = start;
+            for (&j, &v) in a.cols[p0..p1].iter().zip(&a.vals[p0..p1]) {
+                s = simd.add_f64s(s, simd.mul_f64s(simd.splat_f64s(v), x[j * nc + c]));
+            }
+            y[i * nc + c] = simd.add_f64s(y[i * nc + c], s);
         }
     }
 }

@@ -233,6 +233,13 @@ fn lane_block_accessors_and_levels() {
     let levels = SimdLevel::available();
     assert_eq!(levels[0], SimdLevel::Scalar);
     assert!(levels.contains(&SimdLevel::detect()));
+    assert_eq!(SimdLevel::for_lanes(1), SimdLevel::Scalar);
+    assert_eq!(SimdLevel::for_lanes(9), SimdLevel::detect());
+    for lanes in 1..=9 {
+        let l = SimdLevel::for_lanes(lanes);
+        assert!(l.width() >= lanes || l == SimdLevel::detect(), "{lanes} lanes at {l:?}");
+        assert_eq!(LaneBlock::zeros(3, lanes).level(), l);
+    }
     for level in levels {
         let mut x = LaneBlock::zeros_at(5, 3, level).expect("available");
         x.set_lane(1, &[1.0, 2.0, 3.0, 4.0, 5.0]);
