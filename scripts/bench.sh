@@ -12,6 +12,11 @@ echo "machine: $(nproc) cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -
 echo
 target/release/examples/bench studies/seed-report/model.json "$repeats"
 echo
+# Lanes kernels (issue 13): µs per substitution and per M product per right-hand side, scalar
+# against W = 1, 2, 4, 8 lanes (SIMD level chosen at run time), and 8 lanes at each level.
+cargo build --release -q -p trackdyn-solver --example bench_lanes
+target/release/examples/bench_lanes studies/seed-report/model.json "$repeats"
+echo
 bin=target/release/trackdyn
 study=studies/seed-report/figures-6-7.json
 if "$bin" run --help >/dev/null 2>&1 && [ -f "$study" ]; then

@@ -1,7 +1,7 @@
 //! µs per banded substitution and per sparse mass-matrix product, per right-hand side, on the
 //! report model's operator Â = K + a₁C + a₀M: the scalar kernels against the lane kernels for
-//! W = 1, 2, 4, 8 lanes at the SIMD level detected at run time (issue 13; run by
-//! `scripts/bench.sh`, which prints the table).
+//! W = 1, 2, 4, 8 lanes at the SIMD level a block of W lanes gets at run time, and for 8 lanes
+//! at every level this CPU runs (issue 13; run by `scripts/bench.sh`, which prints the table).
 //!
 //! `cargo run --release -p trackdyn-solver --example bench_lanes -- [MODEL.json] [REPEATS]`
 #![allow(missing_docs, clippy::print_stdout)]
