@@ -345,7 +345,7 @@ impl WithSimd for LaneSolve<'_> {
                 match (b, k.nc) {
                     $(($bb, 1) => k.interior_fixed::<$bb, { $bb + 1 }, 1>(v),)*
                     $(($bb, 2) => k.interior_fixed::<$bb, { $bb + 1 }, 2>(v),)*
-                    $(($bb, _) => k.interior::<$bb, { $bb + 1 }>(v),)*
+                    (1..=16, _) => k.interior_partial(v),
                     _ => k.interior_any(v),
                 }
             };
@@ -418,35 +418,49 @@ impl<S: Simd> Kernel<'_, S> {
         }
     }
 
-    /// The interior forward rows and the backward pass with the bandwidth known at compile
-    /// time, as `interior_solve`.
+    /// Far terms Σ_{k=2..b} a_k·v(k) of a factor row `a` in four partial sums, as `far4` in
+    /// banded.rs does for b ≤ 16, with the bandwidth known at run time.
     #[inline(always)]
-    fn interior<const B: usize, const W: usize>(&self, v: &mut [S::f64s]) {
+    fn far4_dyn(&self, a: &[f64], v: impl Fn(usize) -> S::f64s) -> S::f64s {
+        let simd = self.simd;
+        let mut acc = [simd.splat_f64s(0.0); 4];
+        for k in 2..a.len() {
+            acc[k % 4] = simd.add_f64s(acc[k % 4], simd.mul_f64s(simd.splat_f64s(a[k]), v(k)));
+        }
+        simd.add_f64s(simd.add_f64s(acc[0], acc[1]), simd.add_f64s(acc[2], acc[3]))
+    }
+
+    /// The interior forward rows and the backward pass of `interior_solve` (b ≤ 16, the far
+    /// terms in four partial sums) for any number of chunks per row, the bandwidth known at
+    /// run time: the rare shapes (more than two vectors per row) share one compiled kernel.
+    #[inline(always)]
+    fn interior_partial(&self, v: &mut [S::f64s]) {
         let (simd, f, nc) = (self.simd, self.f, self.nc);
-        let n = f.n;
-        for i in B..n {
-            let a: [S::f64s; W] = std::array::from_fn(|k| simd.splat_f64s(f.l[i * W + k]));
+        let (n, b, w) = (f.n, f.b, f.b + 1);
+        for i in b..n {
+            let row = &f.l[i * w..(i + 1) * w];
+            let near = simd.splat_f64s(row[1]);
             for c in 0..nc {
-                let far = self.far4(&a, |k| v[(i - k) * nc + c]);
+                let far = self.far4_dyn(row, |k| v[(i - k) * nc + c]);
                 let s = simd.sub_f64s(v[i * nc + c], far);
-                v[i * nc + c] = self.sub_prod(s, a[1], v[(i - 1) * nc + c]);
+                v[i * nc + c] = self.sub_prod(s, near, v[(i - 1) * nc + c]);
             }
         }
-        let tail = n - B;
+        let tail = n - b;
         self.back_short_rows(v, tail);
         for i in (0..tail).rev() {
-            let a: [S::f64s; W] = std::array::from_fn(|k| simd.splat_f64s(f.lt[i * W + k]));
-            let d = simd.splat_f64s(f.dinv[i]);
+            let col = &f.lt[i * w..(i + 1) * w];
+            let (near, d) = (simd.splat_f64s(col[1]), simd.splat_f64s(f.dinv[i]));
             for c in 0..nc {
-                let far = self.far4(&a, |k| v[(i + k) * nc + c]);
+                let far = self.far4_dyn(col, |k| v[(i + k) * nc + c]);
                 let s = simd.sub_f64s(simd.mul_f64s(v[i * nc + c], d), far);
-                v[i * nc + c] = self.sub_prod(s, a[1], v[(i + 1) * nc + c]);
+                v[i * nc + c] = self.sub_prod(s, near, v[(i + 1) * nc + c]);
             }
         }
     }
 
-    /// [`Kernel::interior`] with the number of chunks per row known at compile time too: the
-    /// rows a step reads are then one fixed-size window (no bounds checks in the loop).
+    /// [`Kernel::interior_partial`] with the bandwidth and the number of chunks per row known
+    /// at compile time: the rows a step reads are one fixed-size window (no bounds checks).
     #[inline(always)]
     fn interior_fixed<const B: usize, const W: usize, const NC: usize>(&self, v: &mut [S::f64s]) {
         let (simd, f) = (self.simd, self.f);
@@ -478,7 +492,7 @@ impl<S: Simd> Kernel<'_, S> {
         }
     }
 
-    /// [`Kernel::interior`] for a bandwidth not specialised at compile time, as
+    /// The interior rows for a bandwidth above 16 (sequential sums), as
     /// `interior_solve_any`.
     #[inline(always)]
     fn interior_any(&self, v: &mut [S::f64s]) {
