@@ -17,19 +17,18 @@
 //! Values are compared exactly (bit for bit for floats, through Arrow's array equality), with
 //! no tolerance: both tables come from the same binary on the same inputs, each run is solved
 //! single-threaded and results do not depend on the thread count or on which shard ran them,
-//! so any difference at all means a shard ran something else. This reads the files with the
-//! `parquet` crate directly, not with trackdyn's own reader, so it does not share code with
-//! the `merge` under test.
+//! so any difference at all means a shard ran something else. The files are decoded by
+//! trackdyn's one Parquet reader (`trackdyn_study::parquet_file::read`, which only decodes and
+//! gives text columns as Utf8); the comparison shares no code with the `merge` under test.
 #![allow(clippy::print_stdout, clippy::print_stderr)]
 
 use std::collections::BTreeMap;
-use std::fs::File;
+use std::path::Path;
 use std::process::ExitCode;
 
-use arrow_array::{Array, LargeStringArray, RecordBatch, StringArray, UInt64Array};
-use parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder;
+use arrow_array::{Array, RecordBatch, StringArray, UInt64Array};
 
-/// The column that identifies a run in `runs.parquet` (DESIGN.md §3).
+/// The column that identifies a run in `runs.parquet` (docs/ of the repository describe it).
 const RUN_ID: &str = "run_id";
 /// Columns never compared: they measure the machine, not the model.
 const ALWAYS_IGNORED: &[&str] = &["wall_time_s"];
@@ -53,19 +52,13 @@ fn run_id_at(array: &dyn Array, row: usize) -> Option<String> {
     let any = array.as_any();
     if let Some(a) = any.downcast_ref::<StringArray>() {
         Some(a.value(row).to_owned())
-    } else if let Some(a) = any.downcast_ref::<LargeStringArray>() {
-        Some(a.value(row).to_owned())
     } else {
         any.downcast_ref::<UInt64Array>().map(|a| a.value(row).to_string())
     }
 }
 
 fn read(path: &str) -> Result<Table, String> {
-    let file = File::open(path).map_err(|e| format!("{path}: {e}"))?;
-    let reader = ParquetRecordBatchReaderBuilder::try_new(file)
-        .and_then(|b| b.build())
-        .map_err(|e| format!("{path}: not a readable Parquet file: {e}"))?;
-    let batches = reader.collect::<Result<Vec<_>, _>>().map_err(|e| format!("{path}: {e}"))?;
+    let batches = trackdyn_study::parquet_file::read(Path::new(path)).map_err(|e| e.to_string())?.batches;
     let mut rows = BTreeMap::new();
     let mut order = Vec::new();
     for (b, batch) in batches.iter().enumerate() {

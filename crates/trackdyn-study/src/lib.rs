@@ -8,19 +8,24 @@
 //! Data flow: a study file ([`spec::StudySpec`]) is checked and expanded into a
 //! [`sweep::Study`] (runs with stable [`sweep::RunId`]s); [`runner::run_study`] executes the
 //! runs not yet recorded in the output directory ([`outdir::OutDir`]), checkpoints them as part
-//! files and writes `runs.parquet` ([`table`]); [`shard::merge`] combines shard directories.
+//! files and writes `runs.parquet` ([`table`]); [`merge::merge`] combines shard directories.
+//! Every Parquet file is written and read through [`parquet_file`].
 
 pub mod history;
+pub mod merge;
 pub mod model_file;
 pub mod outdir;
+pub mod parquet_file;
 pub mod path;
 pub mod runner;
 pub mod shard;
 pub mod spec;
+pub mod strict_json;
 pub mod sweep;
 pub mod table;
 
+pub use merge::merge;
 pub use runner::{Progress, RunOptions, Summary, run_study};
-pub use shard::{Shard, merge};
+pub use shard::Shard;
 pub use spec::StudySpec;
 pub use sweep::{RunId, Study, StudyError};

@@ -92,10 +92,13 @@ pub struct Parameter {
 pub struct Run {
     /// Position in the expansion.
     pub index: usize,
-    /// Stable id.
+    /// Stable id: the hash of `params` in canonical form.
     pub id: RunId,
     /// The canonical value of each swept parameter (same order as [`Study::parameters`]).
     pub values: Vec<Value>,
+    /// The run's model parameters, parsed once when the study is expanded and used as they are
+    /// for the id, the cost estimate, the run itself and `plan`'s check.
+    pub params: ModelParams,
 }
 
 /// A checked, expanded study.
@@ -123,7 +126,7 @@ impl Study {
             invalid(format!("{}: {}", file.display(), if p == "." { "study" } else { &p }), e.inner().to_string())
         })?;
         let model = match &spec.model {
-            Value::String(rel) => model_file::model_value(&file.parent().unwrap_or(Path::new(".")).join(rel))?,
+            Value::String(rel) => model_file::referenced_model(file, rel)?,
             Value::Object(_) => spec.model.clone(),
             other => {
                 return Err(invalid(
@@ -168,7 +171,7 @@ impl Study {
                 path::set(&mut v, &base, &parameters[*pi].path, val.clone())
                     .map_err(|e| invalid(format!("run {index} ({})", describe()), e.to_string()))?;
             }
-            let (_, c) =
+            let (params, c) =
                 canonical_model(&v).map_err(|e| invalid(format!("run {index} ({})", describe()), e.to_string()))?;
             let id = RunId(hash_text(&c.to_string()));
             if let Some(first) = seen.insert(id, index) {
@@ -181,7 +184,7 @@ impl Study {
                 ));
             }
             let values = parameters.iter().map(|p| path::get(&c, &p.path).cloned().unwrap_or(Value::Null)).collect();
-            runs.push(Run { index, id, values });
+            runs.push(Run { index, id, values, params });
         }
         spec.schema = None;
         spec.model = base.clone();
@@ -192,14 +195,9 @@ impl Study {
         Ok(Study { spec, base, parameters, runs, hash })
     }
 
-    /// The resolved model of a run, ready to validate.
-    pub fn model_of(&self, run: &Run) -> Result<ModelParams, trackdyn_solver::SolverError> {
-        let mut v = self.base.clone();
-        for (p, val) in self.parameters.iter().zip(&run.values) {
-            path::set(&mut v, &self.base, &p.path, val.clone())
-                .map_err(|e| trackdyn_solver::SolverError::Format(e.to_string()))?;
-        }
-        ModelParams::from_json_value(&v)
+    /// The resolved model of a run, ready to validate (parsed when the study was expanded).
+    pub fn model_of<'a>(&self, run: &'a Run) -> &'a ModelParams {
+        &run.params
     }
 
     /// The runs whose models fail validation (physically invalid values), with the message.
@@ -207,11 +205,25 @@ impl Study {
     pub fn invalid_runs(&self) -> Vec<(usize, String)> {
         self.runs
             .iter()
-            .filter_map(|r| match self.model_of(r).and_then(|m| m.validate()) {
+            .filter_map(|r| match r.params.validate() {
                 Ok(_) => None,
                 Err(e) => Some((r.index, e.to_string())),
             })
             .collect()
+    }
+
+    /// The distinct values of parameter `k`, in order of first appearance: one pass with a set
+    /// of their JSON texts (the values are canonical, so equal values have equal texts), so
+    /// linear in the number of runs.
+    pub fn distinct_values(&self, k: usize) -> Vec<Value> {
+        let mut seen = std::collections::HashSet::new();
+        let mut out = Vec::new();
+        for r in &self.runs {
+            if seen.insert(r.values[k].to_string()) {
+                out.push(r.values[k].clone());
+            }
+        }
+        out
     }
 
     /// The hash as 16 hex digits.
@@ -679,6 +691,24 @@ mod tests {
         }
     }
 
+    #[test]
+    fn distinct_values_are_linear_in_the_runs() {
+        // 60,000 runs, 30,000 distinct values, each twice. A pairwise scan (the former `plan`)
+        // makes ~9e8 value comparisons here, several seconds; one pass with a hash set takes
+        // tens of milliseconds. The 2 s bound leaves a factor > 20 for a loaded machine.
+        let s = study(param("train.speed", vec![json!(40.0)])).unwrap();
+        let mut big = s.clone();
+        big.runs = (0..60_000)
+            .map(|i| Run { index: i, values: vec![json!((i % 30_000) as f64)], ..s.runs[0].clone() })
+            .collect();
+        let t0 = std::time::Instant::now();
+        let d = big.distinct_values(0);
+        let took = t0.elapsed();
+        assert_eq!(d.len(), 30_000);
+        assert_eq!((d[0].clone(), d[29_999].clone()), (json!(0.0), json!(29_999.0)));
+        assert!(took.as_secs_f64() < 2.0, "distinct values of 60,000 runs took {took:?}");
+    }
+
     proptest! {
         #![proptest_config(ProptestConfig::with_cases(40))]
 
@@ -691,10 +721,15 @@ mod tests {
             prop_assert_eq!(s.runs.len(), expected);
             let ids: std::collections::HashSet<_> = s.runs.iter().map(|r| r.id).collect();
             prop_assert_eq!(ids.len(), expected);
-            // Every run's id is the id of its own resolved model, computed independently.
+            // Every run's id is the id of its own resolved model, rebuilt independently from
+            // the base model and the run's values.
             for r in &s.runs {
-                let m = serde_json::to_value(s.model_of(r).unwrap()).unwrap();
-                prop_assert_eq!(run_id_of(&m).unwrap(), r.id);
+                let mut v = s.base.clone();
+                for (p, val) in s.parameters.iter().zip(&r.values) {
+                    path::set(&mut v, &s.base, &p.path, val.clone()).unwrap();
+                }
+                prop_assert_eq!(run_id_of(&v).unwrap(), r.id);
+                prop_assert_eq!(&serde_json::to_value(&r.params).unwrap(), &canonical_model(&v).unwrap().1);
             }
         }
 

@@ -12,7 +12,6 @@
 //! `unit` in its Arrow metadata; so a table can be read back without knowing the study.
 
 use std::collections::HashMap;
-use std::fs::File;
 use std::path::Path;
 use std::sync::Arc;
 
@@ -20,39 +19,16 @@ use arrow_array::cast::AsArray;
 use arrow_array::types::{Float64Type, Int64Type};
 use arrow_array::{Array, ArrayRef, BooleanArray, Float64Array, Int64Array, RecordBatch, StringArray};
 use arrow_schema::{DataType, Field, Schema};
-use parquet::arrow::ArrowWriter;
-use parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder;
-use parquet::basic::Compression;
-use parquet::file::metadata::KeyValue;
-use parquet::file::properties::WriterProperties;
 use serde_json::Value as Json;
 use trackdyn_solver::{Results, Value};
 
+use crate::parquet_file::ParquetTable;
 use crate::sweep::{RunId, Study};
 
-/// Errors writing or reading a table.
-#[derive(Debug, thiserror::Error)]
-pub enum TableError {
-    /// File system.
-    #[error("{path}: {source}")]
-    Io {
-        /// The file.
-        path: String,
-        /// The cause.
-        source: std::io::Error,
-    },
-    /// Arrow or Parquet.
-    #[error("{path}: {msg}")]
-    Format {
-        /// The file.
-        path: String,
-        /// What went wrong.
-        msg: String,
-    },
-}
+pub use crate::parquet_file::TableError;
 
 fn fmt_err(path: &Path, e: impl std::fmt::Display) -> TableError {
-    TableError::Format { path: path.display().to_string(), msg: e.to_string() }
+    crate::parquet_file::format_error(path, e)
 }
 
 /// Field metadata key of a column's role.
@@ -205,57 +181,72 @@ impl Store {
         self.records.insert(r.id, r);
     }
 
-    /// Read the records of a part file or `runs.parquet` into the store.
+    /// Read the records of a part file or `runs.parquet` into the store; returns how many.
     pub fn read(&mut self, path: &Path) -> Result<usize, TableError> {
-        let f = File::open(path).map_err(|source| TableError::Io { path: path.display().to_string(), source })?;
-        let reader = ParquetRecordBatchReaderBuilder::try_new(f)
-            .map_err(|e| fmt_err(path, e))?
-            .build()
-            .map_err(|e| fmt_err(path, e))?;
-        let mut n = 0;
-        for batch in reader {
-            let batch = batch.map_err(|e| fmt_err(path, e))?;
-            let schema = batch.schema();
-            let col = |name: &str| schema.index_of(name).ok().map(|i| batch.column(i).clone());
-            let (Some(ids), Some(status)) = (col("run_id"), col("status")) else {
-                return Err(fmt_err(path, "not a trackdyn table: no run_id or status column"));
-            };
-            let ids = ids.as_string::<i32>();
-            let status = status.as_string::<i32>();
-            let error = col("error");
-            let wall = col("wall_time_s");
-            let mut results = Vec::new();
-            for (i, f) in schema.fields().iter().enumerate() {
-                if f.metadata().get(ROLE).map(String::as_str) != Some("result") {
-                    continue;
+        let table = crate::parquet_file::read(path)?;
+        self.read_table(path, &table)
+    }
+
+    /// The records of a table already read (`path` for messages). A table that is not what
+    /// trackdyn wrote (a column missing or of another type) is an error, never a panic.
+    pub fn read_table(&mut self, path: &Path, table: &ParquetTable) -> Result<usize, TableError> {
+        let schema = &table.schema;
+        let typed = |name: &str, want: &DataType| -> Result<Option<usize>, TableError> {
+            match schema.index_of(name) {
+                Err(_) => Ok(None),
+                Ok(i) if schema.field(i).data_type() == want => Ok(Some(i)),
+                Ok(i) => {
+                    Err(fmt_err(path, format!("column {name}: expected {want}, got {}", schema.field(i).data_type())))
                 }
-                let kind = match f.data_type() {
-                    DataType::Float64 => Kind::F64,
-                    DataType::Int64 => Kind::U64,
-                    DataType::Boolean => Kind::Bool,
-                    t => return Err(fmt_err(path, format!("column {}: unexpected type {t}", f.name()))),
-                };
-                let unit = f.metadata().get("unit").cloned().unwrap_or_default();
-                let ci = self.registry.id(f.name(), &unit, kind);
-                let arr = batch.column(i).clone();
-                self.registry.observe(ci, kind, arr.null_count() < arr.len());
-                results.push((ci, kind, arr));
             }
+        };
+        let (Some(ids), Some(status)) = (typed("run_id", &DataType::Utf8)?, typed("status", &DataType::Utf8)?) else {
+            return Err(fmt_err(path, "not a trackdyn table: no run_id or status column"));
+        };
+        let (error, wall) = (typed("error", &DataType::Utf8)?, typed("wall_time_s", &DataType::Float64)?);
+        let mut results = Vec::new();
+        for (i, f) in schema.fields().iter().enumerate() {
+            if f.metadata().get(ROLE).map(String::as_str) != Some("result") {
+                continue;
+            }
+            let kind = match f.data_type() {
+                DataType::Float64 => Kind::F64,
+                DataType::Int64 => Kind::U64,
+                DataType::Boolean => Kind::Bool,
+                t => return Err(fmt_err(path, format!("column {}: unexpected type {t}", f.name()))),
+            };
+            let unit = f.metadata().get("unit").cloned().unwrap_or_default();
+            results.push((i, self.registry.id(f.name(), &unit, kind), kind));
+        }
+        let mut n = 0;
+        for batch in &table.batches {
+            for &(i, ci, kind) in &results {
+                let arr = batch.column(i);
+                self.registry.observe(ci, kind, arr.null_count() < arr.len());
+            }
+            let (ids, status) = (batch.column(ids).as_string::<i32>(), batch.column(status).as_string::<i32>());
+            let error = error.map(|e| batch.column(e).as_string::<i32>());
+            let wall = wall.map(|w| batch.column(w).as_primitive::<Float64Type>());
             for row in 0..batch.num_rows() {
+                if ids.is_null(row) || status.is_null(row) {
+                    return Err(fmt_err(path, format!("row {row}: run_id or status is null")));
+                }
                 let id: RunId = ids.value(row).parse().map_err(|e| fmt_err(path, format!("run_id: {e}")))?;
-                let st = if status.value(row) == "ok" { Status::Ok } else { Status::Failed };
-                let err = error.as_ref().and_then(|e| {
-                    let e = e.as_string::<i32>();
-                    (!e.is_null(row)).then(|| e.value(row).to_string())
-                });
-                let w = wall.as_ref().map(|w| w.as_primitive::<Float64Type>().value(row)).unwrap_or(f64::NAN);
+                let st = match status.value(row) {
+                    "ok" => Status::Ok,
+                    "failed" => Status::Failed,
+                    s => return Err(fmt_err(path, format!("row {row}: status must be ok or failed, got `{s}`"))),
+                };
+                let err = error.and_then(|e| (!e.is_null(row)).then(|| e.value(row).to_string()));
+                let w = wall.filter(|w| !w.is_null(row)).map_or(f64::NAN, |w| w.value(row));
                 let mut cells = Vec::new();
-                for (ci, kind, arr) in &results {
+                for &(i, ci, kind) in &results {
+                    let arr = batch.column(i);
                     if arr.is_null(row) {
                         continue;
                     }
                     cells.push((
-                        *ci,
+                        ci,
                         match kind {
                             Kind::F64 => Value::F64(arr.as_primitive::<Float64Type>().value(row)),
                             Kind::U64 => Value::U64(arr.as_primitive::<Int64Type>().value(row) as u64),
@@ -370,39 +361,24 @@ fn wall_array(rows: &[&RunRecord]) -> (Field, ArrayRef) {
     )
 }
 
-/// Write columns to `path` through a temporary file and a rename, with `metadata` in both the
-/// Arrow schema metadata and the Parquet key-value metadata.
-fn write(path: &Path, columns: Vec<(Field, ArrayRef)>, metadata: &[(String, String)]) -> Result<(), TableError> {
+fn batch(path: &Path, columns: Vec<(Field, ArrayRef)>) -> Result<RecordBatch, TableError> {
     let (fields, arrays): (Vec<Field>, Vec<ArrayRef>) = columns.into_iter().unzip();
-    let md: HashMap<String, String> = metadata.iter().cloned().collect();
-    let schema = Arc::new(Schema::new(fields).with_metadata(md));
-    let batch = RecordBatch::try_new(schema.clone(), arrays).map_err(|e| fmt_err(path, e))?;
-    let kv = metadata.iter().map(|(k, v)| KeyValue::new(k.clone(), v.clone())).collect();
-    let props =
-        WriterProperties::builder().set_compression(Compression::SNAPPY).set_key_value_metadata(Some(kv)).build();
-    let tmp = path.with_extension("parquet.tmp");
-    let io = |source| TableError::Io { path: tmp.display().to_string(), source };
-    let file = File::create(&tmp).map_err(io)?;
-    let mut w = ArrowWriter::try_new(file, schema, Some(props)).map_err(|e| fmt_err(path, e))?;
-    w.write(&batch).map_err(|e| fmt_err(path, e))?;
-    let file = w.into_inner().map_err(|e| fmt_err(path, e))?;
-    file.sync_all().map_err(io)?;
-    std::fs::rename(&tmp, path).map_err(io)?;
-    Ok(())
+    RecordBatch::try_new(Arc::new(Schema::new(fields)), arrays).map_err(|e| fmt_err(path, e))
 }
 
-/// Write records as a part file: run columns, wall time, and their result columns.
-pub fn write_part(
-    path: &Path,
+/// The bytes of a part file holding `rows`: run columns, wall time, and their result columns
+/// (`dir` names the output directory in messages).
+pub fn encode_part(
+    dir: &Path,
     store: &Store,
     rows: &[&RunRecord],
     metadata: &[(String, String)],
-) -> Result<(), TableError> {
+) -> Result<Vec<u8>, TableError> {
     let mut cols: Vec<(Field, ArrayRef)> = run_arrays(rows).into_iter().collect();
     cols.push(wall_array(rows));
     let rc = result_columns(store, rows);
     cols.extend(result_arrays(store, &rc, rows));
-    write(path, cols, metadata)
+    crate::parquet_file::encode(dir, &batch(dir, cols)?, metadata)
 }
 
 fn param_array(study: &Study, k: usize, runs: &[usize]) -> (Field, ArrayRef) {
@@ -437,14 +413,14 @@ fn param_array(study: &Study, k: usize, runs: &[usize]) -> (Field, ArrayRef) {
 }
 
 /// Write `runs.parquet`: one row per run of `runs` (indices into the study, in expansion
-/// order), each of which must have a record in `store`.
+/// order), each of which must have a record in `store`; returns the file's digest.
 pub fn write_runs(
     path: &Path,
     study: &Study,
     runs: &[usize],
     store: &Store,
     metadata: &[(String, String)],
-) -> Result<(), TableError> {
+) -> Result<u64, TableError> {
     let mut rows = Vec::with_capacity(runs.len());
     for &i in runs {
         let id = study.runs[i].id;
@@ -463,5 +439,5 @@ pub fn write_runs(
     }
     cols.extend(result_arrays(store, &rc, &rows));
     cols.push(wall_array(&rows));
-    write(path, cols, metadata)
+    crate::parquet_file::write(path, &batch(path, cols)?, metadata)
 }

@@ -22,16 +22,6 @@ pub struct Args {
     shard: Option<Shard>,
 }
 
-fn distinct(study: &Study, k: usize) -> Vec<Value> {
-    let mut out: Vec<Value> = Vec::new();
-    for r in &study.runs {
-        if !out.contains(&r.values[k]) {
-            out.push(r.values[k].clone());
-        }
-    }
-    out
-}
-
 /// Run the command.
 pub fn run(a: Args) -> anyhow::Result<ExitCode> {
     let study = Study::load(&a.study)?;
@@ -42,7 +32,7 @@ pub fn run(a: Args) -> anyhow::Result<ExitCode> {
             .parameters
             .iter()
             .enumerate()
-            .map(|(k, p)| json!({"path": p.path, "unit": p.unit, "values": distinct(&study, k)}))
+            .map(|(k, p)| json!({"path": p.path, "unit": p.unit, "values": study.distinct_values(k)}))
             .collect();
         let runs: Vec<Value> = study
             .runs
@@ -68,7 +58,7 @@ pub fn run(a: Args) -> anyhow::Result<ExitCode> {
     } else {
         println!("study `{}` (hash {}): {} runs", study.spec.name, study.hash_hex(), study.runs.len());
         for (k, p) in study.parameters.iter().enumerate() {
-            let vals = distinct(&study, k);
+            let vals = study.distinct_values(k);
             let show: Vec<String> = if vals.len() > 12 {
                 let mut s: Vec<String> = vals[..3].iter().map(Value::to_string).collect();
                 s.push("...".into());

@@ -1,6 +1,6 @@
 //! `trackdyn run`: run a study into an output directory, resuming what is already there.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::time::Duration;
 
@@ -14,16 +14,23 @@ use crate::progress::Reporter;
 /// runs already done are skipped, failed ones retried only with --retry-failed, and values
 /// added to the sweep run alone. Exit code 0 when every run succeeded, 1 when some failed
 /// (see the `error` column), 2 on an error.
+///
+/// Ctrl-C (SIGINT) or SIGTERM stops the batch: no new run starts, the finished runs are
+/// checkpointed at once and each run still in flight as it finishes; the command then says how
+/// to resume and exits 130 (SIGINT) or 143 (SIGTERM). A second signal ends it at once (what was
+/// checkpointed stays).
 #[derive(clap::Args)]
 pub struct Args {
     /// Study file (JSON).
     study: PathBuf,
-    /// Output directory. Default: results/<study name>.
+    /// Output directory. Default: results/<study name> (when the name is a plain file name).
     #[arg(long, short, value_name = "DIR")]
     out: Option<PathBuf>,
-    /// Worker threads. Default: the available cores.
-    #[arg(long, short, value_name = "N")]
-    jobs: Option<usize>,
+    /// Worker threads, at least 1. Default: the available cores. More than the available cores
+    /// are reduced to that number: each run is single-threaded and compute-bound, so extra
+    /// threads only share the same cores.
+    #[arg(long, short, value_name = "N", value_parser = clap::value_parser!(u32).range(1..))]
+    jobs: Option<u32>,
     /// Run again the runs recorded as failed.
     #[arg(long)]
     retry_failed: bool,
@@ -39,18 +46,64 @@ pub struct Args {
     quiet: bool,
 }
 
+/// The default output directory `results/NAME`, for a study name that is a plain file name
+/// (not empty, no path separator, not `.` or `..`), so that the output stays in `results/`.
+fn default_out(name: &str) -> anyhow::Result<PathBuf> {
+    let plain = !name.is_empty()
+        && name != "."
+        && name != ".."
+        && !name.contains(['/', '\\', '\0'])
+        && Path::new(name).components().count() == 1;
+    if !plain {
+        anyhow::bail!(
+            "the study name `{name}` is not a plain file name, so it cannot name the output directory \
+             results/NAME: give --out DIR"
+        );
+    }
+    Ok(PathBuf::from("results").join(name))
+}
+
+/// The worker threads: the request, at most the available cores (with a note when reduced).
+fn jobs(requested: Option<u32>, quiet: bool) -> Option<usize> {
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let n = requested? as usize;
+    if n > cores && !quiet {
+        eprintln!("--jobs {n}: this machine has {cores} cores; running {cores} worker threads");
+    }
+    Some(n.min(cores))
+}
+
+/// The command's end after a stop request: how to resume, and the status of a Unix tool stopped
+/// by that signal (128 + its number).
+fn interrupted(a: &Args, out: &Path, done: usize, total: usize, signal: i32) -> ExitCode {
+    let shard = a.shard.map(|s| format!(" --shard {s}")).unwrap_or_default();
+    eprintln!(
+        "interrupted: {done} of {total} runs are checkpointed in {}; resume with `trackdyn run {}{shard} --out {}`",
+        out.display(),
+        a.study.display(),
+        out.display()
+    );
+    ExitCode::from(u8::try_from(128 + signal).unwrap_or(130))
+}
+
 /// Run the command.
 pub fn run(a: Args) -> anyhow::Result<ExitCode> {
     let study = Study::load(&a.study)?;
-    let out = a.out.clone().unwrap_or_else(|| PathBuf::from("results").join(&study.spec.name));
+    let out = match &a.out {
+        Some(o) => o.clone(),
+        None => default_out(&study.spec.name)?,
+    };
     if !(a.checkpoint_interval.is_finite() && a.checkpoint_interval >= 0.0) {
         anyhow::bail!("--checkpoint-interval must be a number of seconds >= 0, got {}", a.checkpoint_interval);
     }
+    let stop = crate::signals::install()?;
     let opts = RunOptions {
-        jobs: a.jobs,
+        jobs: jobs(a.jobs, a.quiet),
         retry_failed: a.retry_failed,
         shard: a.shard,
-        checkpoint_interval: Duration::from_secs_f64(a.checkpoint_interval),
+        // Any interval past Duration's range (about 5.8e11 years) means: only at the end.
+        checkpoint_interval: Duration::try_from_secs_f64(a.checkpoint_interval).unwrap_or(Duration::MAX),
+        stop: Some(stop.flag()),
     };
     let label = match a.shard {
         Some(s) => format!("{} (shard {s})", study.spec.name),
@@ -58,6 +111,12 @@ pub fn run(a: Args) -> anyhow::Result<ExitCode> {
     };
     let mut reporter = Reporter::new(&label, a.quiet);
     let s = run_study(&study, &out, &opts, &mut reporter)?;
+    for p in &s.set_aside {
+        eprintln!("warning: {} failed its checksum: set aside, its runs were run again", p.display());
+    }
+    if s.interrupted {
+        return Ok(interrupted(&a, &out, s.skipped + s.ran, s.total, stop.signal()));
+    }
     if !a.quiet {
         eprintln!(
             "{label}: {} runs, {} ok, {} failed ({} already done, {} run now) in {:.1} s -> {}",

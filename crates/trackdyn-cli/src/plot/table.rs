@@ -6,15 +6,13 @@
 //! metadata are kept.
 
 use std::collections::BTreeMap;
-use std::fs::File;
 use std::path::{Path, PathBuf};
 
-use anyhow::{Context, bail};
+use anyhow::bail;
 use arrow_array::cast::AsArray;
 use arrow_array::types::{Float32Type, Float64Type, Int32Type, Int64Type, UInt32Type, UInt64Type};
 use arrow_array::{Array, ArrayRef};
 use arrow_schema::DataType;
-use parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder;
 
 /// The values of one column.
 #[derive(Debug, Clone, PartialEq)]
@@ -80,23 +78,11 @@ pub struct Table {
 }
 
 impl Table {
-    /// Read the whole file.
+    /// Read the whole file (through the study crate's shared Parquet reader).
     pub fn read(path: &Path) -> anyhow::Result<Table> {
-        let file = File::open(path).with_context(|| format!("cannot open {}", path.display()))?;
-        let builder = ParquetRecordBatchReaderBuilder::try_new(file)
-            .with_context(|| format!("{} is not a Parquet file", path.display()))?;
-        let mut metadata = BTreeMap::new();
-        if let Some(kv) = builder.metadata().file_metadata().key_value_metadata() {
-            for e in kv.iter().filter(|e| e.key != "ARROW:schema") {
-                metadata.insert(e.key.clone(), e.value.clone().unwrap_or_default());
-            }
-        }
-        let schema = builder.schema().clone();
-        // Provenance written only to the Arrow schema is kept too (the file's own entries win).
-        for (k, v) in schema.metadata() {
-            metadata.entry(k.clone()).or_insert_with(|| v.clone());
-        }
-        let mut columns: Vec<Column> = schema
+        let t = trackdyn_study::parquet_file::read(path)?;
+        let mut columns: Vec<Column> = t
+            .schema
             .fields()
             .iter()
             .map(|f| Column {
@@ -106,16 +92,12 @@ impl Table {
                 values: empty_values(f.data_type()),
             })
             .collect();
-        let reader = builder.build().with_context(|| format!("reading {}", path.display()))?;
-        let mut rows = 0;
-        for batch in reader {
-            let batch = batch.with_context(|| format!("reading {}", path.display()))?;
-            rows += batch.num_rows();
+        for batch in &t.batches {
             for (c, a) in columns.iter_mut().zip(batch.columns()) {
                 append(&mut c.values, a);
             }
         }
-        Ok(Table { path: path.to_path_buf(), columns, rows, metadata })
+        Ok(Table { path: path.to_path_buf(), columns, rows: t.rows(), metadata: t.metadata })
     }
 
     /// The column `name`, or an error that lists the columns there are.
@@ -178,9 +160,8 @@ fn append(values: &mut Values, a: &ArrayRef) {
         }
         Values::Text(v) => {
             let get: Box<dyn Fn(usize) -> String> = match a.data_type() {
+                // The shared reader gives every text column as Utf8.
                 DataType::Utf8 => Box::new(|i| a.as_string::<i32>().value(i).to_string()),
-                DataType::LargeUtf8 => Box::new(|i| a.as_string::<i64>().value(i).to_string()),
-                DataType::Utf8View => Box::new(|i| a.as_string_view().value(i).to_string()),
                 t => {
                     let t = t.to_string();
                     Box::new(move |_| format!("<{t}>"))
