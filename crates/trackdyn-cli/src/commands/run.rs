@@ -39,7 +39,7 @@ pub struct Args {
     #[arg(long, value_name = "K/N")]
     shard: Option<Shard>,
     /// Longest time [s] completed runs wait before they are checkpointed.
-    #[arg(long, value_name = "SECONDS", default_value_t = 5.0)]
+    #[arg(long, value_name = "SECONDS", default_value_t = 5.0, allow_negative_numbers = true)]
     checkpoint_interval: f64,
     /// No progress output.
     #[arg(long, short)]

@@ -1,0 +1,16 @@
+//! The solver's share of the bad-input corpus (`tests/corpus/solver_cases.json`): blown-up
+//! runs refused, mesh and train limits checked before they allocate, messages that blame the
+//! field that was set (issue 15, items 1, 2 and 13).
+//!
+//! These cases are owned by the solver hardening and pass once it is in; until then the test
+//! is ignored (`cargo test -p trackdyn-tests --test bad_inputs_solver -- --ignored` runs it).
+
+#[path = "cli_harness.rs"]
+mod cli_harness;
+
+#[test]
+#[ignore = "owned by the solver hardening (issue 15 items 1, 2, 13): remove this once it is merged"]
+fn every_solver_corpus_case_fails_cleanly_with_its_message() {
+    let (n, failures) = cli_harness::check_corpus("solver_cases.json");
+    assert!(failures.is_empty(), "{} of {n} solver corpus cases failed:\n{}", failures.len(), failures.join("\n"));
+}
