@@ -6,6 +6,7 @@
 //! is ignored (`cargo test -p trackdyn-tests --test bad_inputs_solver -- --ignored` runs it).
 
 #[path = "cli_harness.rs"]
+#[allow(dead_code, reason = "the harness is shared with bad_inputs.rs, which uses all of it")]
 mod cli_harness;
 
 #[test]
