@@ -46,6 +46,7 @@ pub mod element;
 mod error;
 pub mod integrator;
 pub mod interaction;
+pub mod lanes;
 pub mod mesh;
 mod model;
 pub mod observe;

@@ -72,10 +72,11 @@ fn check_size(tp: &TrackParams) -> Result<(), SolverError> {
     let limit = MAX_NODES as f64;
     let too_many = |path: &str, per: &str, n: f64, value: f64| {
         let constraint = format!(
-            "gives about {n:.3e} mesh nodes (one per {per} over track.length), more than the {} allowed",
+            "gives about {n:.3e} mesh nodes (one per {per} over track.length = {} m), more than the {} allowed",
+            crate::error::compact(tp.length),
             group_thousands(MAX_NODES)
         );
-        Err(SolverError::invalid(path, constraint, value))
+        Err(SolverError::invalid(path, constraint, crate::error::compact(value)))
     };
     let length = tp.length;
     if let Some(p) = &tp.pads

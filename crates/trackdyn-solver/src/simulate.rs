@@ -203,7 +203,7 @@ impl<'m> Loop<'m> {
                 step: 0,
                 time_s: 0.0,
                 what: format!(
-                    "the static rail deflection under the train is {scale:.3e} m, beyond {DEFLECTION_LIMIT} m: the track does not carry the load (parameters out of range)"
+                    "the static rail deflection under the train is {scale:.3e} m, beyond {DEFLECTION_LIMIT} m: the track does not carry the load; check its stiffnesses (the supports: track.rail.bending_stiffness, track.pads.stiffness, track.foundation.stiffness)"
                 ),
             });
         }
@@ -303,7 +303,7 @@ impl<'m> Loop<'m> {
             let w = p.value(self.track.x());
             if w.is_nan() || w.abs() > self.deflection_limit {
                 return fail(format!(
-                    "the rail deflection under wheel {j} is {w:.3e} m, beyond {:.3e} m (the smaller of {GROWTH_LIMIT:e} times the static one and {DEFLECTION_LIMIT} m): the response blew up (a time step too long for the model, or parameters out of range)",
+                    "the rail deflection under wheel {j} is {w:.3e} m, beyond {:.3e} m (the smaller of {GROWTH_LIMIT:e} times the static one and {DEFLECTION_LIMIT} m): the response blew up: a time step too long for the model (solver.steps_per_period, solver.steps_per_element, solver.time_step), or stiffnesses out of range (the supports: track.rail.bending_stiffness, track.pads.stiffness, track.foundation.stiffness)",
                     self.deflection_limit
                 ));
             }
