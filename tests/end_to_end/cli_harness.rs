@@ -66,6 +66,12 @@ pub struct Ran {
 
 /// Run `trackdyn args` in `cwd`; a run longer than `limit` is killed and fails the test.
 pub fn run(args: &[String], cwd: &Path, limit: Duration) -> Ran {
+    try_run(args, cwd, limit)
+        .unwrap_or_else(|| panic!("`trackdyn {}` hangs: still running after {limit:?}", args.join(" ")))
+}
+
+/// Run `trackdyn args` in `cwd`; `None` when it ran longer than `limit` (it is then killed).
+pub fn try_run(args: &[String], cwd: &Path, limit: Duration) -> Option<Ran> {
     let mut child = Command::new(trackdyn())
         .args(args)
         .current_dir(cwd)
@@ -78,12 +84,13 @@ pub fn run(args: &[String], cwd: &Path, limit: Duration) -> Ran {
     while child.try_wait().expect("wait").is_none() {
         if t0.elapsed() > limit {
             let _ = child.kill();
-            panic!("`trackdyn {}` hangs: still running after {limit:?}", args.join(" "));
+            let _ = child.wait();
+            return None;
         }
         std::thread::sleep(Duration::from_millis(10));
     }
     let out: Output = child.wait_with_output().expect("output");
-    Ran { code: exit_code(&out.status), stdout: lossy(&out.stdout), stderr: lossy(&out.stderr) }
+    Some(Ran { code: exit_code(&out.status), stdout: lossy(&out.stdout), stderr: lossy(&out.stderr) })
 }
 
 fn lossy(b: &[u8]) -> String {
@@ -129,7 +136,10 @@ pub fn check_corpus(file: &str) -> (usize, Vec<String>) {
                 .replace("{studies}", &studies.display().to_string())
         };
         let args: Vec<String> = strings(case, "args").iter().map(|a| fill(a)).collect();
-        let r = run(&args, tmp.path(), Duration::from_secs(60));
+        let Some(r) = try_run(&args, tmp.path(), Duration::from_secs(60)) else {
+            failures.push(format!("{name}: hangs (killed after 60 s)\n    args: {args:?}"));
+            continue;
+        };
         let mut wrong = Vec::new();
         if r.code == 101 || r.code == 134 || r.stderr.contains("panicked") {
             wrong.push(format!("crashed (exit {})", r.code));
