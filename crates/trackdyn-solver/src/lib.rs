@@ -16,8 +16,9 @@
 //! - **Interaction** ([`interaction`]): Yang & Yau's (1997) condensation of the Newmark-
 //!   discretised vehicle equations into the track, with the convective terms of the moving
 //!   contact point (on by default).
-//! - **Time integration** ([`simulate`]): Newmark-β average acceleration from static
-//!   equilibrium.
+//! - **Time integration** ([`integrator`], [`simulate`]): Newmark-β average acceleration (or
+//!   HHT-α) from static equilibrium; one step contract ([`step`]) for the fast and the
+//!   reference path.
 //! - **Results** ([`results`]): impact factor at a probe with R_s from the static influence
 //!   line, contact forces, sprung-mass acceleration, pad force, slab deflection, foundation
 //!   load, within an evaluation window that keeps the entry transient out.
@@ -43,7 +44,10 @@ pub mod banded;
 pub mod dense;
 pub mod element;
 mod error;
+pub mod integrator;
 pub mod interaction;
+pub mod lanes;
+pub mod mesh;
 mod model;
 pub mod observe;
 pub mod params;
@@ -51,10 +55,11 @@ pub mod reference;
 pub mod resonance;
 pub mod results;
 pub mod simulate;
+pub mod step;
 pub mod track;
 pub mod vehicle;
 
 pub use error::{InvalidField, SolverError};
-pub use model::{MAX_STEPS, Model, Output, Solver};
+pub use model::{MAX_STEPS, MIN_TIME_STEP, Model, Output, Solver};
 pub use params::ModelParams;
 pub use results::{Column, Results, Value, VehicleResult, WheelResult};

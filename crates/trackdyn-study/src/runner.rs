@@ -142,7 +142,7 @@ pub fn execute(run: &Run) -> (Result<Results, String>, f64) {
 pub fn cost(run: &Run) -> f64 {
     std::panic::catch_unwind(AssertUnwindSafe(|| {
         let model = run.params.validate().ok()?;
-        Some(model.solver.steps as f64 * model.track.ndof as f64)
+        Some(model.solver().steps() as f64 * model.track().ndof() as f64)
     }))
     .ok()
     .flatten()
