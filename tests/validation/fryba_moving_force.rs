@@ -43,7 +43,7 @@ fn midspan_history_matches_series() {
         let out = trackdyn_solver::simulate::run(&m, true).unwrap();
         let h = out.history.unwrap();
         let col = |name: &str| &h.iter().find(|c| c.0 == name).unwrap().2;
-        let (t, w) = (col("time_s"), col("rail_deflection_probe_m"));
+        let (t, w) = (col("time_s"), col("rail_deflection_m"));
         let peak = (0..t.len()).filter(|&i| t[i] * v <= L).map(|i| series(L / 2.0, t[i], v).abs()).fold(0.0, f64::max);
         let mut worst = 0.0f64;
         for i in 0..t.len() {

@@ -73,7 +73,7 @@ fn first_mode_decays_and_turns_as_the_single_dof_recursion() {
     let alpha = (1.0 - rho) / (1.0 + rho);
     let out = simulate::run(&beam(dt, rho, 8.0), true).unwrap();
     let h = out.history.unwrap();
-    let w = column(&h, "rail_deflection_probe_m");
+    let w = column(&h, "rail_deflection_m");
     let first_free = (L / V / dt).ceil() as usize + 120;
     let (r, theta) = amplification(&w[first_free..]);
 
@@ -110,7 +110,7 @@ fn second_order_in_dt_with_a_sprung_mass() {
             "solver": {"time_step": dt, "spectral_radius": 0.7}
         }));
         let h = simulate::run(&m, true).unwrap().history.unwrap();
-        (column(&h, "rail_deflection_probe_m").to_vec(), column(&h, "contact_force_wheel_0_n").to_vec())
+        (column(&h, "rail_deflection_m").to_vec(), column(&h, "wheel_0.contact_force_n").to_vec())
     };
     let base = 8e-5;
     let runs: Vec<(Vec<f64>, Vec<f64>)> = (0..4).map(|k| run(base / f64::from(1 << k))).collect();

@@ -41,8 +41,8 @@ fn half_cars_at_the_same_place_equal_the_whole_car() {
     };
     let whole = run(json!([car(1.0, 0.0)]));
     let halves = run(json!([car(0.5, 0.0), car(0.5, 0.0)]));
-    let w = column(&whole, "rail_deflection_probe_m");
-    let h = column(&halves, "rail_deflection_probe_m");
+    let w = column(&whole, "rail_deflection_m");
+    let h = column(&halves, "rail_deflection_m");
     assert_eq!(w.len(), h.len());
     let peak = w.iter().fold(0.0f64, |m, v| m.max(v.abs()));
     for i in 0..w.len() {
@@ -50,9 +50,9 @@ fn half_cars_at_the_same_place_equal_the_whole_car() {
     }
     let p_static = (2.0e4 / 4.0 + 2500.0 / 2.0 + 1500.0) * G;
     for j in 0..4 {
-        let fw = column(&whole, &format!("contact_force_wheel_{j}_n"));
-        let f1 = column(&halves, &format!("contact_force_wheel_{j}_n"));
-        let f2 = column(&halves, &format!("contact_force_wheel_{}_n", j + 4));
+        let fw = column(&whole, &format!("wheel_{j}.contact_force_n"));
+        let f1 = column(&halves, &format!("wheel_{j}.contact_force_n"));
+        let f2 = column(&halves, &format!("wheel_{}.contact_force_n", j + 4));
         for i in 0..fw.len() {
             assert!((fw[i] - f1[i] - f2[i]).abs() <= 1e-9 * p_static, "wheel {j} step {i}");
         }
@@ -61,8 +61,8 @@ fn half_cars_at_the_same_place_equal_the_whole_car() {
     // ẍ = a₀x − h_a with a₀ = 1/(β dt²) ≈ 4e7 s⁻² and a static body deflection x ≈ 0.1 m, so
     // their round-off is ~a₀·x·1e-16·(steps) ≈ 1e-8 m/s² absolute: allow 1e-6 m/s² (the peak
     // is ~1e-2 m/s²).
-    let a = column(&whole, "vehicle_0_body_acceleration_m_s2");
-    let b = column(&halves, "vehicle_1_body_acceleration_m_s2");
+    let a = column(&whole, "vehicle_0.sprung_acceleration_m_s2");
+    let b = column(&halves, "vehicle_1.sprung_acceleration_m_s2");
     for i in 0..a.len() {
         assert!((a[i] - b[i]).abs() <= 1e-6, "body acceleration at step {i}: {} vs {}", a[i], b[i]);
     }
@@ -82,7 +82,7 @@ fn slow_train_entering_and_leaving_is_quasi_static() {
     let loads = &m.train.static_loads;
     assert_eq!(loads.len(), 8);
     for (j, &p) in loads.iter().enumerate() {
-        let f = column(&h, &format!("contact_force_wheel_{j}_n"));
+        let f = column(&h, &format!("wheel_{j}.contact_force_n"));
         assert!((f[0] - p).abs() <= 1e-9 * p, "wheel {j} starts at its static load: {} vs {p}", f[0]);
         let dev = f.iter().map(|v| (v - p).abs()).fold(0.0f64, f64::max) / p;
         assert!(dev < 0.01, "wheel {j} deviates {dev} from its static load");

@@ -33,7 +33,7 @@ fn histories(forces: &[(f64, f64)], rho: f64) -> (Vec<f64>, Vec<f64>) {
         "output": {"history_points": [1.0]}
     }));
     let h = simulate::run(&m, true).unwrap().history.unwrap();
-    (column(&h, "rail_deflection_probe_m").to_vec(), column(&h, "rail_deflection_at_1_m").to_vec())
+    (column(&h, "rail_deflection_m").to_vec(), column(&h, "rail_deflection_at_1_m").to_vec())
 }
 
 /// For average acceleration and for HHT-α (set explicitly: by default a single force would get

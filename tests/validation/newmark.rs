@@ -25,7 +25,7 @@ fn beam(dt: f64, extra: f64) -> Model {
 fn midspan(dt: f64) -> Vec<f64> {
     let out = simulate::run(&beam(dt, 0.0), true).unwrap();
     let h = out.history.unwrap();
-    h.into_iter().find(|c| c.0 == "rail_deflection_probe_m").unwrap().2
+    h.into_iter().find(|c| c.0 == "rail_deflection_m").unwrap().2
 }
 
 /// Successive differences d_k = max |w(dt_k) − w(dt_k/2)| at common instants (every dt_0 over the

@@ -84,7 +84,7 @@ fn sprung_mass_on_simply_supported_beam() {
     let out = trackdyn_solver::simulate::run(&m, true).unwrap();
     let h = out.history.unwrap();
     let col = |name: &str| h.iter().find(|c| c.0 == name).unwrap_or_else(|| panic!("{name}")).2.clone();
-    let (t, w, a) = (col("time_s"), col("rail_deflection_probe_m"), col("vehicle_0_sprung_acceleration_m_s2"));
+    let (t, w, a) = (col("time_s"), col("rail_deflection_m"), col("vehicle_0.sprung_acceleration_m_s2"));
     let on: Vec<usize> = (0..t.len()).filter(|&i| t[i] * v <= L).collect();
     let times: Vec<f64> = on.iter().map(|&i| t[i]).collect();
     let r = reference(v, &times);

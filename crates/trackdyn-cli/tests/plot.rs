@@ -345,14 +345,10 @@ fn write_fixture_history(path: &Path, steps: usize) {
     let columns = vec![
         ("time_s".to_string(), "s", t.clone()),
         ("front_position_m".to_string(), "m", t.iter().map(|t| 37.0 * t).collect()),
-        (
-            "rail_deflection_probe_m".to_string(),
-            "m",
-            t.iter().map(|t| 5e-4 * (-(t - 0.05).powi(2) / 1e-4).exp()).collect(),
-        ),
-        ("contact_force_wheel_0_n".to_string(), "N", f(0.0)),
-        ("contact_force_wheel_1_n".to_string(), "N", f(1.0)),
-        ("vehicle_0_sprung_acceleration_m_s2".to_string(), "m/s^2", t.iter().map(|t| (60.0 * t).sin()).collect()),
+        ("rail_deflection_m".to_string(), "m", t.iter().map(|t| 5e-4 * (-(t - 0.05).powi(2) / 1e-4).exp()).collect()),
+        ("wheel_0.contact_force_n".to_string(), "N", f(0.0)),
+        ("wheel_1.contact_force_n".to_string(), "N", f(1.0)),
+        ("vehicle_0.sprung_acceleration_m_s2".to_string(), "m/s^2", t.iter().map(|t| (60.0 * t).sin()).collect()),
     ];
     let model = serde_json::json!({"train": {"speed": 37.0}});
     trackdyn_study::history::write_history(path, &columns, &[("trackdyn.model".to_string(), model.to_string())])
@@ -380,10 +376,10 @@ fn plot_history_draws_one_panel_per_unit_and_every_history() {
         "deflection [m]",
         "contact force [N]",
         "acceleration [m/s^2]",
-        "rail_deflection_probe_m",
-        "contact_force_wheel_0_n",
-        "contact_force_wheel_1_n",
-        "vehicle_0_sprung_acceleration_m_s2",
+        "rail_deflection_m",
+        "wheel_0.contact_force_n",
+        "wheel_1.contact_force_n",
+        "vehicle_0.sprung_acceleration_m_s2",
     ] {
         assert!(texts.iter().any(|t| t == label), "{label}: {texts:?}");
     }
@@ -403,14 +399,14 @@ fn plot_history_draws_one_panel_per_unit_and_every_history() {
         "plot-history",
         hist.to_str().unwrap(),
         "--y",
-        "contact_force_wheel_2_n",
+        "wheel_2.contact_force_n",
         "-o",
         svg_path.to_str().unwrap(),
     ]);
     let e = stderr(&o);
     assert!(!o.status.success());
-    assert!(e.contains("did you mean `contact_force_wheel_0_n`") || e.contains("contact_force_wheel_1_n"), "{e}");
-    assert!(e.contains("available columns: time_s, front_position_m, rail_deflection_probe_m"), "{e}");
+    assert!(e.contains("did you mean `wheel_0.contact_force_n`") || e.contains("wheel_1.contact_force_n"), "{e}");
+    assert!(e.contains("available columns: time_s, front_position_m, rail_deflection_m"), "{e}");
 }
 
 #[test]
@@ -434,7 +430,7 @@ fn plot_history_of_a_real_simulation_keeps_its_extremes() {
         "--x",
         "front_position_m",
         "--y",
-        "rail_deflection_probe_m",
+        "rail_deflection_m",
         "-o",
         svg_path.to_str().unwrap(),
     ]);
@@ -446,7 +442,7 @@ fn plot_history_of_a_real_simulation_keeps_its_extremes() {
     assert!(series[0].1 > 100 && series[0].1 <= 3 * 1200 + 1, "{series:?}");
     let texts = svg_texts(&svg);
     assert!(texts.iter().any(|t| t == "front_position_m [m]"), "{texts:?}");
-    assert!(texts.iter().any(|t| t == "rail_deflection_probe_m"), "legend: {texts:?}");
+    assert!(texts.iter().any(|t| t == "rail_deflection_m"), "legend: {texts:?}");
     assert!(texts.iter().any(|t| t.contains("train.speed = 150 m/s")), "{texts:?}");
 }
 

@@ -271,7 +271,7 @@ impl HistoryRecorder {
         let mut columns: Vec<(String, &'static str, Vec<f64>)> = vec![
             ("time_s".into(), "s", vec![]),
             ("front_position_m".into(), "m", vec![]),
-            ("rail_deflection_probe_m".into(), "m", vec![]),
+            ("rail_deflection_m".into(), "m", vec![]),
         ];
         let mut points = vec![tr.rail_point(model.output.probe, 0).0];
         for &x in &model.output.history_points {
@@ -279,7 +279,7 @@ impl HistoryRecorder {
             columns.push((format!("rail_deflection_at_{x}_m"), "m", vec![]));
         }
         for j in 0..model.train.system.nw {
-            columns.push((format!("contact_force_wheel_{j}_n"), "N", vec![]));
+            columns.push((format!("wheel_{j}.contact_force_n"), "N", vec![]));
         }
         for d in &model.train.system.bodies {
             let (name, unit) = match d.kind {

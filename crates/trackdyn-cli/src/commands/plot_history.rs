@@ -16,9 +16,12 @@ const AXES: [&str; 2] = ["time_s", "front_position_m"];
 /// Plot the time histories of one run, to PNG or SVG.
 ///
 /// HIST is the Parquet file written by `trackdyn simulate MODEL --history HIST.parquet`: one
-/// row per time step, columns `time_s`, `front_position_m`, `rail_deflection_probe_m` (and
-/// `rail_deflection_at_X_m` for each `output.history_points` entry), `contact_force_wheel_J_n`
-/// per wheel and `<body>_acceleration_m_s2` (bounce) or `_rad_s2` (pitch) per vehicle body.
+/// row per time step, columns `time_s`, `front_position_m`, `rail_deflection_m` at the probe
+/// (and `rail_deflection_at_X_m` for each `output.history_points` entry),
+/// `wheel_J.contact_force_n` per wheel and, per vehicle body, `vehicle_I.sprung_acceleration_m_s2`
+/// (car body or sprung mass), `vehicle_I.bogie_K_acceleration_m_s2` and their pitch twins
+/// `…_pitch_acceleration_rad_s2`; wheels, bogies and vehicles count from 0, and each history is
+/// named like its result column in runs.parquet (`wheel_0.contact_force_max_n`).
 ///
 /// By default every history is drawn against time, one stacked panel per unit (deflection [m],
 /// force [N], acceleration [m/s^2], ...); pick some with --y. Long histories are thinned for
@@ -34,7 +37,7 @@ pub struct Args {
     /// Column for the x axis: `time_s` or `front_position_m` (position of the leading wheel).
     #[arg(long, value_name = "COLUMN", default_value = "time_s")]
     x: String,
-    /// History to draw, e.g. `rail_deflection_probe_m`, `contact_force_wheel_0_n`. Repeatable;
+    /// History to draw, e.g. `rail_deflection_m`, `wheel_0.contact_force_n`. Repeatable;
     /// default: every column but the axes.
     #[arg(long = "y", value_name = "COLUMN")]
     ys: Vec<String>,
@@ -59,7 +62,7 @@ Examples:
   trackdyn plot-history h37.parquet -o h37.png
 
   # the leading wheel's contact force against its position on the track
-  trackdyn plot-history h37.parquet --x front_position_m --y contact_force_wheel_0_n -o f37.svg";
+  trackdyn plot-history h37.parquet --x front_position_m --y wheel_0.contact_force_n -o f37.svg";
 
 /// Run the command.
 pub fn run(a: Args) -> anyhow::Result<ExitCode> {
@@ -139,7 +142,7 @@ pub fn run(a: Args) -> anyhow::Result<ExitCode> {
 }
 
 /// What the histories of a unit are, for the y axis (the legend names each column): column
-/// names such as `vehicle_0_sprung_acceleration_m_s2` are too long for a stacked panel's axis.
+/// names such as `vehicle_0.sprung_acceleration_m_s2` are too long for a stacked panel's axis.
 fn quantity(unit: &str) -> &'static str {
     match unit {
         "m" => "deflection",

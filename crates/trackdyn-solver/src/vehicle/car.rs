@@ -76,13 +76,13 @@ pub(crate) fn add(b: &mut Builder, c: &CarParams, front: f64, g: f64) {
     let (w0, _) = b.counts();
     let c1 = front + c.front_overhang;
     let c2 = c1 + c.bogie_spacing;
-    let b1 = bogie::add(b, n, &c.bogie, c1, g, format!("vehicle_{n}_bogie_1"), BodyRole::Bogie, 0.0);
-    let b2 = bogie::add(b, n, &c.bogie, c2, g, format!("vehicle_{n}_bogie_2"), BodyRole::Bogie, 0.0);
+    let b1 = bogie::add(b, n, &c.bogie, c1, g, format!("vehicle_{n}.bogie_0"), BodyRole::Bogie, 0.0);
+    let b2 = bogie::add(b, n, &c.bogie, c2, g, format!("vehicle_{n}.bogie_1"), BodyRole::Bogie, 0.0);
     let (w1, _) = b.counts();
     let wheels: Vec<Dof> = (w0..w1).map(Dof::Wheel).collect();
     let l = 0.5 * c.bogie_spacing;
     let e = c.centre_of_mass_offset;
-    let name = format!("vehicle_{n}_body");
+    let name = format!("vehicle_{n}.sprung");
     let z = b.body(n, DofKind::Bounce, BodyRole::Sprung, name.clone(), c.body_mass, c.body_mass * g, &wheels);
     let th = b.body(n, DofKind::Pitch, BodyRole::Sprung, format!("{name}_pitch"), c.body_pitch_inertia, 0.0, &wheels);
     b.spring(c.secondary_stiffness, c.secondary_damping, vec![(z, 1.0), (th, l - e), (b1, -1.0)]);

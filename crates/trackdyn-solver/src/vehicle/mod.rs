@@ -49,7 +49,7 @@ pub struct BodyDof {
     pub kind: DofKind,
     /// Which body.
     pub role: BodyRole,
-    /// Name for output columns, e.g. `vehicle_0_body` or `vehicle_0_bogie_1_pitch`.
+    /// Name for output columns, e.g. `vehicle_0.sprung` (a car body or sprung mass) or `vehicle_0.bogie_1_pitch` (bogies counted from 0).
     pub name: String,
     /// The wheels whose mean position stands for the body's position along the track (for the
     /// evaluation window): all wheels of a car body, the two of a bogie.
@@ -337,7 +337,7 @@ impl TrainParams {
                         n,
                         DofKind::Bounce,
                         BodyRole::Sprung,
-                        format!("vehicle_{n}_sprung"),
+                        format!("vehicle_{n}.sprung"),
                         *sprung_mass,
                         load + sprung_mass * g,
                         &[w],
@@ -368,7 +368,7 @@ impl TrainParams {
                     bogie::check(&mut ck, &vpath, &bp);
                     let n = b.next_vehicle();
                     let centre = offset + 0.5 * wheelbase;
-                    bogie::add(&mut b, n, &bp, centre, g, format!("vehicle_{n}_bogie"), BodyRole::Bogie, *load);
+                    bogie::add(&mut b, n, &bp, centre, g, format!("vehicle_{n}.bogie"), BodyRole::Bogie, *load);
                     b.close_vehicle("bogie", vi, *offset, w0, q0);
                 }
                 VehicleParams::Car(car) => {
