@@ -1,5 +1,6 @@
 //! Writing a run's time histories to Parquet: one row per time step, one Float64 column per
-//! history, each with its unit in the field metadata.
+//! history, each with its unit in the field metadata and all units in the `trackdyn.units`
+//! key-value entry.
 
 use std::collections::HashMap;
 use std::fs::File;
@@ -27,6 +28,9 @@ pub fn write_history(
             Field::new(n, DataType::Float64, false).with_metadata(HashMap::from([("unit".to_string(), u.to_string())]))
         })
         .collect();
+    let mut metadata = metadata.to_vec();
+    let units = columns.iter().map(|(n, u, _)| (n.as_str(), Some(*u)));
+    metadata.push((crate::provenance::UNITS_KEY.to_string(), crate::provenance::units_json(units)));
     let md: HashMap<String, String> = metadata.iter().cloned().collect();
     let schema = Arc::new(Schema::new(fields).with_metadata(md));
     let arrays: Vec<ArrayRef> =

@@ -14,6 +14,7 @@ pub mod history;
 pub mod model_file;
 pub mod outdir;
 pub mod path;
+pub mod provenance;
 pub mod runner;
 pub mod shard;
 pub mod spec;

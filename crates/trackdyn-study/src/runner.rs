@@ -20,7 +20,7 @@ use std::time::{Duration, Instant};
 use rayon::prelude::*;
 use trackdyn_solver::{Results, simulate};
 
-use crate::outdir::{DirError, OutDir, VERSION};
+use crate::outdir::{DirError, OutDir};
 use crate::shard::Shard;
 use crate::sweep::{Run, Study};
 use crate::table::{RunRecord, Status, Store, TableError, write_part, write_runs};
@@ -103,13 +103,13 @@ pub struct Summary {
 
 /// The key-value metadata of a table.
 pub fn table_metadata(study: &Study, shard: Option<Shard>) -> Vec<(String, String)> {
-    let mut md = vec![
-        ("trackdyn.version".to_string(), VERSION.to_string()),
+    let mut md = crate::provenance::entries();
+    md.extend([
         ("trackdyn.study_name".to_string(), study.spec.name.clone()),
         ("trackdyn.study_hash".to_string(), study.hash_hex()),
         ("trackdyn.study".to_string(), study.resolved_json()),
         ("trackdyn.created".to_string(), chrono::Utc::now().to_rfc3339_opts(chrono::SecondsFormat::Secs, true)),
-    ];
+    ]);
     if let Some(s) = shard {
         md.push(("trackdyn.shard".to_string(), s.to_string()));
     }

@@ -28,6 +28,7 @@ use parquet::file::properties::WriterProperties;
 use serde_json::Value as Json;
 use trackdyn_solver::{Results, Value};
 
+use crate::provenance::{FORMAT_KEY, FORMAT_VERSION, UNITS_KEY, units_json};
 use crate::sweep::{RunId, Study};
 
 /// Errors writing or reading a table.
@@ -208,10 +209,9 @@ impl Store {
     /// Read the records of a part file or `runs.parquet` into the store.
     pub fn read(&mut self, path: &Path) -> Result<usize, TableError> {
         let f = File::open(path).map_err(|source| TableError::Io { path: path.display().to_string(), source })?;
-        let reader = ParquetRecordBatchReaderBuilder::try_new(f)
-            .map_err(|e| fmt_err(path, e))?
-            .build()
-            .map_err(|e| fmt_err(path, e))?;
+        let builder = ParquetRecordBatchReaderBuilder::try_new(f).map_err(|e| fmt_err(path, e))?;
+        check_format(path, builder.metadata().file_metadata().key_value_metadata())?;
+        let reader = builder.build().map_err(|e| fmt_err(path, e))?;
         let mut n = 0;
         for batch in reader {
             let batch = batch.map_err(|e| fmt_err(path, e))?;
@@ -269,6 +269,23 @@ impl Store {
         }
         Ok(n)
     }
+}
+
+/// Refuse a table of another [`FORMAT_VERSION`] (no key: version 1): its column names differ,
+/// so resuming or merging it would mix two schemes in one table.
+fn check_format(path: &Path, kv: Option<&Vec<KeyValue>>) -> Result<(), TableError> {
+    let found = kv.and_then(|kv| kv.iter().find(|e| e.key == FORMAT_KEY)).and_then(|e| e.value.clone());
+    let found = found.unwrap_or_else(|| "1".to_string());
+    if found != FORMAT_VERSION.to_string() {
+        return Err(fmt_err(
+            path,
+            format!(
+                "table format version {found}, but this trackdyn reads and writes version {FORMAT_VERSION}: \
+                 rerun the study into a new output directory with this trackdyn"
+            ),
+        ));
+    }
+    Ok(())
 }
 
 fn field(name: &str, dt: DataType, nullable: bool, role: &str, unit: Option<&str>) -> Field {
@@ -374,6 +391,9 @@ fn wall_array(rows: &[&RunRecord]) -> (Field, ArrayRef) {
 /// Arrow schema metadata and the Parquet key-value metadata.
 fn write(path: &Path, columns: Vec<(Field, ArrayRef)>, metadata: &[(String, String)]) -> Result<(), TableError> {
     let (fields, arrays): (Vec<Field>, Vec<ArrayRef>) = columns.into_iter().unzip();
+    let units = units_json(fields.iter().map(|f| (f.name().as_str(), f.metadata().get("unit").map(String::as_str))));
+    let mut metadata = metadata.to_vec();
+    metadata.push((UNITS_KEY.to_string(), units));
     let md: HashMap<String, String> = metadata.iter().cloned().collect();
     let schema = Arc::new(Schema::new(fields).with_metadata(md));
     let batch = RecordBatch::try_new(schema.clone(), arrays).map_err(|e| fmt_err(path, e))?;
@@ -464,4 +484,18 @@ pub fn write_runs(
     cols.extend(result_arrays(store, &rc, &rows));
     cols.push(wall_array(&rows));
     write(path, cols, metadata)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn tables_of_another_format_version_are_refused() {
+        let p = Path::new("old/runs.parquet");
+        let e = check_format(p, None).unwrap_err().to_string();
+        assert!(e.contains("table format version 1") && e.contains("new output directory"), "{e}");
+        let v2 = vec![KeyValue::new(FORMAT_KEY.to_string(), FORMAT_VERSION.to_string())];
+        assert!(check_format(p, Some(&v2)).is_ok());
+    }
 }

@@ -46,10 +46,10 @@ pub fn run(a: Args) -> anyhow::Result<ExitCode> {
     obj.insert("wheels".into(), serde_json::to_value(&out.results.wheels)?);
     obj.insert("vehicles".into(), serde_json::to_value(&out.results.vehicles)?);
     if let (Some(p), Some(h)) = (&a.history, &out.history) {
-        let meta = vec![
-            ("trackdyn.version".to_string(), env!("CARGO_PKG_VERSION").to_string()),
-            ("trackdyn.model".to_string(), serde_json::to_string(&model.params)?),
-        ];
+        let mut meta = trackdyn_study::provenance::entries();
+        meta.push(("trackdyn.model".to_string(), serde_json::to_string(&model.params)?));
+        // The results beside the model: plot-history shades the evaluation window from them.
+        meta.push(("trackdyn.results".to_string(), serde_json::to_string(&obj)?));
         trackdyn_study::history::write_history(p, h, &meta)
             .map_err(|e| anyhow::anyhow!("writing {}: {e}", p.display()))?;
         eprintln!("wrote {} time steps of {} histories to {}", h[0].2.len(), h.len(), p.display());
