@@ -133,34 +133,28 @@ pub fn set(root: &mut Value, reference: &Value, path: &str, value: Value) -> Res
     Ok(())
 }
 
-/// The valid paths closest to `path` (edit distance on the whole path and on its last
-/// segment), at most three.
+/// The valid paths closest to `path`, at most three, closest first: see [`nearest`].
 pub fn suggest(path: &str, reference: &Value) -> Vec<String> {
     let cands = leaf_paths(reference);
-    let last = |p: &str| p.rsplit('.').next().unwrap_or(p).to_string();
-    let mut scored: Vec<(usize, String)> = cands
-        .into_iter()
-        .map(|c| {
-            let d = levenshtein(path, &c).min(levenshtein(&last(path), &last(&c)) + 1);
-            (d, c)
-        })
-        .collect();
-    scored.sort();
-    let limit = (path.len() / 2).max(3);
-    scored.into_iter().filter(|(d, _)| *d <= limit).take(3).map(|(_, c)| c).collect()
+    let names: Vec<&str> = cands.iter().map(String::as_str).collect();
+    nearest(path, &names).into_iter().map(str::to_string).collect()
 }
 
-fn levenshtein(a: &str, b: &str) -> usize {
-    let (a, b): (Vec<char>, Vec<char>) = (a.chars().collect(), b.chars().collect());
-    let mut prev: Vec<usize> = (0..=b.len()).collect();
-    for (i, ca) in a.iter().enumerate() {
-        let mut cur = vec![i + 1; b.len() + 1];
-        for (j, cb) in b.iter().enumerate() {
-            cur[j + 1] = (prev[j] + usize::from(ca != cb)).min(prev[j + 1] + 1).min(cur[j] + 1);
-        }
-        prev = cur;
-    }
-    prev[b.len()]
+/// The names in `names` closest to `name` by Levenshtein distance (on the whole name, or on
+/// its last dotted segment plus one), at most three, closest first (ties in the given order).
+/// A name qualifies within a third of the length of `name` (at least 2) and within 2 of the
+/// best one, so that a typo gets its correction and not every short name beside it.
+pub fn nearest<'a>(name: &str, names: &[&'a str]) -> Vec<&'a str> {
+    let last = |p: &str| p.rsplit('.').next().unwrap_or(p).to_string();
+    let mut scored: Vec<(usize, usize, &str)> = names
+        .iter()
+        .enumerate()
+        .map(|(i, c)| (strsim::levenshtein(name, c).min(strsim::levenshtein(&last(name), &last(c)) + 1), i, *c))
+        .collect();
+    scored.sort();
+    let cutoff = (name.chars().count() / 3).max(2);
+    let best = scored.first().map_or(0, |s| s.0);
+    scored.into_iter().filter(|s| s.0 <= cutoff && s.0 <= best + 2).take(3).map(|s| s.2).collect()
 }
 
 #[cfg(test)]
@@ -180,6 +174,17 @@ mod tests {
         let e = set(&mut v, &r, "track.pads.stifness", json!(1.0)).unwrap_err();
         assert_eq!(e.suggestions[0], "track.pads.stiffness");
         assert!(e.to_string().contains("did you mean `track.pads.stiffness`"), "{e}");
+    }
+
+    #[test]
+    fn suggestions_are_ranked_and_cut_off() {
+        let names = ["train.speed", "train.vehicles[0].offset", "solver.time_step", "solver.spectral_radius"];
+        // The reported case: only the right name, not every short path beside it.
+        assert_eq!(nearest("solver.timestep", &names), ["solver.time_step"]);
+        assert_eq!(nearest("train.sped", &names), ["train.speed"]);
+        // A last segment misspelt under the right parent still finds it.
+        assert_eq!(nearest("solver.spectral_radus", &names), ["solver.spectral_radius"]);
+        assert!(nearest("xyz", &names).is_empty());
     }
 
     #[test]

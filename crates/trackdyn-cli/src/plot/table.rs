@@ -124,7 +124,7 @@ impl Table {
             return Ok(c);
         }
         let names: Vec<&str> = self.columns.iter().map(|c| c.name.as_str()).collect();
-        let hint = match nearest(name, &names) {
+        let hint = match trackdyn_study::path::nearest(name, &names).first() {
             Some(n) => format!(" (did you mean `{n}`?)"),
             None => String::new(),
         };
@@ -204,27 +204,6 @@ pub fn format_number(x: f64) -> String {
     if s.contains('.') { s.trim_end_matches('0').trim_end_matches('.').to_string() } else { s }
 }
 
-/// The name in `names` closest to `name` (edit distance at most a third of its length).
-fn nearest<'a>(name: &str, names: &[&'a str]) -> Option<&'a str> {
-    let best = names.iter().map(|n| (levenshtein(name, n), *n)).min()?;
-    (best.0 <= name.len().div_ceil(3).max(2)).then_some(best.1)
-}
-
-fn levenshtein(a: &str, b: &str) -> usize {
-    let b: Vec<char> = b.chars().collect();
-    let mut row: Vec<usize> = (0..=b.len()).collect();
-    for (i, ca) in a.chars().enumerate() {
-        let mut prev = row[0];
-        row[0] = i + 1;
-        for (j, &cb) in b.iter().enumerate() {
-            let cur = row[j + 1];
-            row[j + 1] = (prev + usize::from(ca != cb)).min(row[j] + 1).min(cur + 1);
-            prev = cur;
-        }
-    }
-    row[b.len()]
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -237,13 +216,5 @@ mod tests {
         assert_eq!(format_number(4.8), "4.8");
         assert_eq!(format_number(0.6), "0.6");
         assert_eq!(format_number(-2.5e-5), "-2.5e-5");
-    }
-
-    #[test]
-    fn nearest_suggests_typos_only() {
-        let names = ["impact_factor", "contact_force_increase", "train.speed"];
-        assert_eq!(nearest("impact_facor", &names), Some("impact_factor"));
-        assert_eq!(nearest("train.sped", &names), Some("train.speed"));
-        assert_eq!(nearest("xyz", &names), None);
     }
 }
