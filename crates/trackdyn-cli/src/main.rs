@@ -5,7 +5,9 @@ mod commands;
 mod plot;
 mod progress;
 
-use clap::{Parser, Subcommand};
+use std::sync::LazyLock;
+
+use clap::{CommandFactory, FromArgMatches, Parser, Subcommand};
 
 /// trackdyn — vertical dynamics of railway slab track under high-speed trains.
 ///
@@ -16,7 +18,7 @@ use clap::{Parser, Subcommand};
 /// Start with `trackdyn run studies/seed-report/figures-6-7.json --out results/fig67`, or
 /// `trackdyn simulate studies/seed-report/model.json` for one run; see README.md.
 #[derive(Parser)]
-#[command(name = "trackdyn", version, about, long_about, propagate_version = true, after_long_help = WORKFLOW)]
+#[command(name = "trackdyn", about, long_about, propagate_version = true, after_long_help = WORKFLOW)]
 struct Cli {
     #[command(subcommand)]
     command: Command,
@@ -40,6 +42,17 @@ enum Command {
     Resonance(commands::resonance::Args),
     Plot(commands::plot::Args),
     PlotHistory(commands::plot_history::Args),
+    Completions(commands::completions::Args),
+}
+
+/// `--version`: the package version and, when built from a git checkout, the commit.
+static VERSION: LazyLock<String> = LazyLock::new(|| match trackdyn_study::provenance::commit() {
+    Some(c) => format!("{} (commit {c})", env!("CARGO_PKG_VERSION")),
+    None => env!("CARGO_PKG_VERSION").to_string(),
+});
+
+fn command() -> clap::Command {
+    Cli::command().version(VERSION.as_str())
 }
 
 /// `trackdyn plan STUDY | head` closes stdout early: end quietly with the status of a Unix tool
@@ -59,7 +72,10 @@ fn quiet_on_broken_pipe() {
 
 fn main() -> std::process::ExitCode {
     quiet_on_broken_pipe();
-    let cli = Cli::parse();
+    let cli = match Cli::from_arg_matches(&command().get_matches()) {
+        Ok(c) => c,
+        Err(e) => e.exit(),
+    };
     let result = match cli.command {
         Command::Run(a) => commands::run::run(a),
         Command::Plan(a) => commands::plan::run(a),
@@ -69,6 +85,7 @@ fn main() -> std::process::ExitCode {
         Command::Resonance(a) => commands::resonance::run(a),
         Command::Plot(a) => commands::plot::run(a),
         Command::PlotHistory(a) => commands::plot_history::run(a),
+        Command::Completions(a) => commands::completions::run(a, &mut command()),
     };
     match result {
         Ok(code) => code,

@@ -1,5 +1,6 @@
 //! One module per subcommand: its arguments and a `run` that returns the exit code.
 
+pub mod completions;
 pub mod merge;
 pub mod plan;
 pub mod plot;
