@@ -108,14 +108,126 @@ fn model_ref_schema(generator: &mut schemars::SchemaGenerator) -> schemars::Sche
 /// The JSON Schema of the study file format, as pretty JSON with a trailing newline (the text
 /// committed as `studies/study.schema.json`).
 pub fn schema_json() -> String {
-    let schema = schemars::schema_for!(StudySpec);
-    let mut s = serde_json::to_string_pretty(&schema).unwrap_or_default();
+    let mut schema = schemars::schema_for!(StudySpec).to_value();
+    add_bounds(&mut schema);
+    if let Some(defs) = schema.get_mut("$defs").and_then(Value::as_object_mut) {
+        if let Some(node) = defs.get_mut("SweepSpec") {
+            node["oneOf"] = sweep_node_shapes();
+        }
+        if let Some(step) = defs.get_mut("RangeSpec").and_then(|r| r.pointer_mut("/properties/step")) {
+            step["not"] = serde_json::json!({ "const": 0 });
+        }
+        if let Some(log) = defs.get_mut("SweepSpec").and_then(|n| n.pointer_mut("/properties/logspace")) {
+            // Logspace endpoints are > 0; the shared `SpacedSpec` cannot say so for linspace.
+            let positive = serde_json::json!({ "type": "number", "exclusiveMinimum": 0 });
+            let only = serde_json::json!({ "properties": { "start": positive, "stop": positive } });
+            *log = serde_json::json!({ "description": log["description"].clone(), "anyOf": [
+                { "type": "null" },
+                { "allOf": [{ "$ref": "#/$defs/SpacedSpec" }, only] }
+            ]});
+        }
+    }
+    pretty(&schema)
+}
+
+/// The JSON Schema of the model file format (committed as `studies/model.schema.json`); a
+/// model file may name it in a `"$schema"` key, which trackdyn ignores.
+pub fn model_schema_json() -> String {
+    let mut schema = schemars::schema_for!(trackdyn_solver::ModelParams).to_value();
+    add_bounds(&mut schema);
+    if let Some(props) = schema.get_mut("properties").and_then(Value::as_object_mut) {
+        props.insert(
+            "$schema".to_string(),
+            serde_json::json!({ "description": "Optional reference to this schema, for editors.", "type": "string" }),
+        );
+    }
+    pretty(&schema)
+}
+
+fn pretty(schema: &Value) -> String {
+    let mut s = serde_json::to_string_pretty(schema).unwrap_or_default();
     s.push('\n');
     s
 }
 
+/// A sweep node is exactly one of: a parameter with exactly one source of values, a grid or a
+/// zip; the keys of the other shapes are absent.
+fn sweep_node_shapes() -> Value {
+    let has = |k: &str| serde_json::json!({ "required": [k] });
+    let none_of =
+        |ks: &[&str]| serde_json::json!({ "not": { "anyOf": ks.iter().map(|k| has(k)).collect::<Vec<_>>() } });
+    let sources = ["values", "range", "linspace", "logspace"];
+    serde_json::json!([
+        { "allOf": [has("parameter"), { "oneOf": sources.iter().map(|k| has(k)).collect::<Vec<_>>() }, none_of(&["grid", "zip"])] },
+        { "allOf": [has("grid"), none_of(&["parameter", "values", "range", "linspace", "logspace", "zip"])] },
+        { "allOf": [has("zip"), none_of(&["parameter", "values", "range", "linspace", "logspace", "grid"])] }
+    ])
+}
+
+/// Bounds written in a numeric field's doc as `; > 0`, `; >= 0` or `integer >= 1` (the
+/// convention of the model and study types) become `exclusiveMinimum` / `minimum`, so the
+/// schema rejects what the tool rejects and the doc stays the one place that says it.
+fn add_bounds(v: &mut Value) {
+    match v {
+        Value::Object(o) => {
+            let numeric = match o.get("type") {
+                Some(Value::String(t)) => t == "number" || t == "integer",
+                Some(Value::Array(ts)) => ts.iter().any(|t| t == "number" || t == "integer"),
+                _ => false,
+            };
+            if let Some((key, bound)) =
+                o.get("description").and_then(Value::as_str).and_then(lower_bound).filter(|_| numeric)
+            {
+                o.insert(key.to_string(), bound.into());
+            }
+            o.values_mut().for_each(add_bounds);
+        }
+        Value::Array(a) => a.iter_mut().for_each(add_bounds),
+        _ => {}
+    }
+}
+
+/// The lower bound a doc states: (`minimum` or `exclusiveMinimum`, value).
+fn lower_bound(doc: &str) -> Option<(&'static str, f64)> {
+    for lead in ["; ", "integer "] {
+        let Some(at) = doc.find(&format!("{lead}>")) else { continue };
+        let rest = &doc[at + lead.len()..];
+        let (key, rest) = match rest.strip_prefix(">=") {
+            Some(r) => ("minimum", r),
+            None => ("exclusiveMinimum", &rest[1..]),
+        };
+        let num: String = rest.trim_start().chars().take_while(|c| c.is_ascii_digit() || *c == '.').collect();
+        if let Ok(x) = num.trim_end_matches('.').parse::<f64>() {
+            return Some((key, x));
+        }
+    }
+    None
+}
+
 #[cfg(test)]
 mod tests {
+    use super::lower_bound;
+
+    #[test]
+    fn bounds_read_from_the_docs() {
+        assert_eq!(lower_bound("Train speed V [m/s]; > 0."), Some(("exclusiveMinimum", 0.0)));
+        assert_eq!(lower_bound("Damping [N·s/m]; >= 0. Default 0"), Some(("minimum", 0.0)));
+        assert_eq!(lower_bound("Number of cars [-]; integer >= 1."), Some(("minimum", 1.0)));
+        assert_eq!(lower_bound("Steps per period [-]; >= 4. Default 80"), Some(("minimum", 4.0)));
+        assert_eq!(lower_bound("Position [m]; finite and < track.length."), None);
+    }
+
+    #[test]
+    fn committed_model_schema_is_current() {
+        let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../studies/model.schema.json");
+        let committed = std::fs::read_to_string(path).unwrap_or_default();
+        assert!(
+            committed == super::model_schema_json(),
+            "studies/model.schema.json is stale: regenerate it with \
+             `cargo run --release -p trackdyn-cli -- schema --model > studies/model.schema.json` and review the diff"
+        );
+    }
+
     #[test]
     fn committed_schema_is_current() {
         let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../studies/study.schema.json");
