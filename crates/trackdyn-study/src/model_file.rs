@@ -1,5 +1,9 @@
 //! Reading a model, either from a model file or from a study file's base model, and applying
 //! `--set PATH=VALUE` overrides.
+//!
+//! Study and model files are JSON, or TOML when their name ends in `.toml` (the same keys and
+//! nesting: tables for objects, arrays of tables for lists of objects). A top-level `$schema`
+//! key, for editors, is ignored in model files as in study files.
 
 use std::path::{Path, PathBuf};
 
@@ -19,11 +23,13 @@ pub enum ModelFileError {
         /// The cause.
         error: std::io::Error,
     },
-    /// The file is not valid JSON.
-    #[error("{path}: invalid JSON at line {line} column {column}: {msg}")]
+    /// The file is not valid JSON (or TOML).
+    #[error("{path}: invalid {format} at line {line} column {column}: {msg}")]
     Syntax {
         /// The file.
         path: PathBuf,
+        /// `JSON` or `TOML`.
+        format: &'static str,
         /// 1-based line.
         line: usize,
         /// 1-based column.
@@ -31,6 +37,9 @@ pub enum ModelFileError {
         /// What the parser said.
         msg: String,
     },
+    /// A file type that is neither JSON nor TOML.
+    #[error("{0}: study and model files are JSON (.json) or TOML (.toml); convert it to one of them")]
+    Unsupported(PathBuf),
     /// Neither a model (with `track` and `train`) nor a study (with `model`).
     #[error("{0}: neither a model file (keys `track`, `train`) nor a study file (key `model`)")]
     NotAModel(PathBuf),
@@ -47,22 +56,46 @@ pub enum ModelFileError {
     },
 }
 
-/// Read and parse a JSON file, with line and column on syntax errors.
-pub fn read_json(p: &Path) -> Result<Value, ModelFileError> {
+/// Read and parse a study or model file: TOML when the name ends in `.toml`, JSON otherwise
+/// (YAML is refused by name); syntax errors with line and column.
+pub fn read_document(p: &Path) -> Result<Value, ModelFileError> {
+    let ext = p.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase);
+    if matches!(ext.as_deref(), Some("yaml" | "yml")) {
+        return Err(ModelFileError::Unsupported(p.to_path_buf()));
+    }
     let text = std::fs::read_to_string(p).map_err(|error| ModelFileError::Io { path: p.to_path_buf(), error })?;
+    if ext.as_deref() == Some("toml") {
+        return toml::from_str(&text).map_err(|e| {
+            let (line, column) = line_column(&text, e.span().map_or(0, |s| s.start));
+            let msg = e.message().trim().to_string();
+            ModelFileError::Syntax { path: p.to_path_buf(), format: "TOML", line, column, msg }
+        });
+    }
     serde_json::from_str(&text).map_err(|e| ModelFileError::Syntax {
         path: p.to_path_buf(),
+        format: "JSON",
         line: e.line(),
         column: e.column(),
         msg: e.to_string().split(" at line").next().unwrap_or_default().to_string(),
     })
 }
 
+/// 1-based line and column (in characters) of byte `offset` of `text`.
+fn line_column(text: &str, offset: usize) -> (usize, usize) {
+    let before = &text[..offset.min(text.len())];
+    let line = before.matches('\n').count() + 1;
+    let column = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
+    (line, column)
+}
+
 /// The model JSON of a file: a model file as is, or a study file's `model` (inline object, or
 /// a path relative to the study file).
 pub fn model_value(p: &Path) -> Result<Value, ModelFileError> {
-    let v = read_json(p)?;
+    let mut v = read_document(p)?;
     if v.get("track").is_some() || v.get("train").is_some() {
+        if let Some(o) = v.as_object_mut() {
+            o.remove("$schema");
+        }
         return Ok(v);
     }
     match v.get("model") {
@@ -100,4 +133,55 @@ pub fn load_model(p: &Path, sets: &[String]) -> Result<Model, ModelFileError> {
     apply_overrides(&mut v, sets)?;
     let wrap = |error| ModelFileError::Model { path: p.to_path_buf(), error };
     ModelParams::from_json_value(&v).map_err(wrap)?.validate().map_err(wrap)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn write(dir: &Path, name: &str, text: &str) -> PathBuf {
+        let p = dir.join(name);
+        std::fs::write(&p, text).unwrap();
+        p
+    }
+
+    #[test]
+    fn toml_reads_as_the_same_document_as_json() {
+        let d = tempfile::tempdir().unwrap();
+        let json = write(
+            d.path(),
+            "m.json",
+            r#"{"train": {"speed": 37.5, "vehicles": [{"type": "moving_force", "load": 1e5}]}}"#,
+        );
+        let toml = write(
+            d.path(),
+            "m.toml",
+            "[train]\nspeed = 37.5\n\n[[train.vehicles]]\ntype = \"moving_force\"\nload = 1e5\n",
+        );
+        assert_eq!(read_document(&toml).unwrap(), read_document(&json).unwrap());
+    }
+
+    #[test]
+    fn toml_syntax_errors_give_line_and_column() {
+        let d = tempfile::tempdir().unwrap();
+        let p = write(d.path(), "s.toml", "name = \"x\"\n[sweep]\nparameter = train.speed\n");
+        let e = read_document(&p).unwrap_err().to_string();
+        // The bare word `train.speed` starts at line 3, column 13.
+        assert!(e.contains("invalid TOML at line 3 column 13"), "{e}");
+    }
+
+    #[test]
+    fn yaml_is_refused_by_name_and_schema_key_ignored_in_models() {
+        let d = tempfile::tempdir().unwrap();
+        let e = read_document(&write(d.path(), "s.yaml", "name: x\n")).unwrap_err().to_string();
+        assert!(e.contains("JSON (.json) or TOML (.toml)"), "{e}");
+        let m = write(d.path(), "m.json", r#"{"$schema": "../model.schema.json", "train": {"speed": 1}}"#);
+        assert_eq!(model_value(&m).unwrap(), serde_json::json!({"train": {"speed": 1}}));
+    }
+
+    #[test]
+    fn line_column_counts_characters() {
+        assert_eq!(line_column("ab\ncé d", 7), (2, 4));
+        assert_eq!(line_column("x", 0), (1, 1));
+    }
 }

@@ -117,7 +117,7 @@ impl Study {
     /// Read a study file (JSON syntax errors with line and column; unknown keys with their
     /// path), resolve its model and expand it.
     pub fn load(file: &Path) -> Result<Study, StudyError> {
-        let v = model_file::read_json(file)?;
+        let v = model_file::read_document(file)?;
         let spec: StudySpec = serde_path_to_error::deserialize(&v).map_err(|e| {
             let p = e.path().to_string();
             invalid(format!("{}: {}", file.display(), if p == "." { "study" } else { &p }), e.inner().to_string())
