@@ -4,7 +4,8 @@
 //!
 //! Conventions of the figure module the checks rely on (`src/plot/figure.rs`): each series is
 //! one `<polyline>` of stroke width 2 holding all its points; nothing else is that wide; the
-//! series take the palette colours in order.
+//! series take the palette colours in order; a series of few points has a `<circle>` at each;
+//! the legend box is the one translucent white `<rect>`.
 
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
@@ -198,12 +199,127 @@ fn plot_svg_has_one_series_per_group_with_the_ok_points_labelled_axes_and_resona
     assert!(has("impact_factor [-]"), "y label, dimensionless: {texts:?}");
     assert!(has("track.pads.stiffness = 1.177e8 N/m") && has("track.pads.stiffness = 2e8 N/m"), "legend: {texts:?}");
     assert!(has("impact_factor vs train.speed"), "title: {texts:?}");
-    // Resonance speeds of the report's eq. 5–7 for each pad stiffness: DESIGN §1 gives 37.17,
-    // 74.33, 111.50 m/s for the report's 1.177e8 N/m; the stiffer pads get their own (higher)
-    // speeds, labelled with their group.
+    // Resonance speeds of the report's eq. 5–7 for each pad stiffness: the report gives 37.17,
+    // 74.33, 111.50 m/s for its 1.177e8 N/m; the stiffer pads get their own (higher) speeds,
+    // each line in the colour of its group's series.
     assert!(has("n=1: 37.2 m/s") && has("n=2: 74.3 m/s") && has("n=3: 111.5 m/s"), "{texts:?}");
     let marker_labels = texts.iter().filter(|t| t.starts_with("n=")).count();
     assert_eq!(marker_labels, 6, "{texts:?}");
+    let dashed = |c: &str| svg_lines_of_width_1(&svg).iter().filter(|s| s.as_str() == c).count();
+    assert!(dashed("#0072B2") > 0 && dashed("#D55E00") > 0, "resonance lines in the series colours");
+    // 14 points per line: a dot at each.
+    assert_eq!(svg_circles(&svg), 28);
+}
+
+/// Stroke colours of the width-1 lines and polylines of an SVG (markers, dashes).
+fn svg_lines_of_width_1(svg: &str) -> Vec<String> {
+    let doc = roxmltree::Document::parse(svg).unwrap();
+    doc.descendants()
+        .filter(|n| (n.has_tag_name("polyline") || n.has_tag_name("line")) && n.attribute("stroke-width") == Some("1"))
+        .map(|n| n.attribute("stroke").unwrap_or_default().to_ascii_uppercase())
+        .collect()
+}
+
+fn svg_circles(svg: &str) -> usize {
+    roxmltree::Document::parse(svg).unwrap().descendants().filter(|n| n.has_tag_name("circle")).count()
+}
+
+/// The legend box of an SVG: (x, y, width, height) of the translucent white rectangle.
+fn svg_legend_box(svg: &str) -> Option<(f64, f64, f64, f64)> {
+    let doc = roxmltree::Document::parse(svg).unwrap();
+    let r = doc.descendants().find(|n| {
+        n.has_tag_name("rect")
+            && n.attribute("fill").is_some_and(|f| f.eq_ignore_ascii_case("#FFFFFF"))
+            && n.attribute("opacity").and_then(|o| o.parse::<f64>().ok()).is_some_and(|o| o < 1.0)
+    })?;
+    let num = |a: &str| r.attribute(a).and_then(|v| v.parse::<f64>().ok());
+    Some((num("x")?, num("y")?, num("width")?, num("height")?))
+}
+
+/// Points of every series polyline of an SVG, in pixels.
+fn svg_points(svg: &str) -> Vec<(f64, f64)> {
+    let doc = roxmltree::Document::parse(svg).unwrap();
+    doc.descendants()
+        .filter(|n| n.has_tag_name("polyline") && n.attribute("stroke-width") == Some("2"))
+        .flat_map(|n| {
+            n.attribute("points")
+                .unwrap_or_default()
+                .split_whitespace()
+                .filter_map(|p| p.split_once(','))
+                .map(|(x, y)| (x.parse().unwrap(), y.parse().unwrap()))
+                .collect::<Vec<_>>()
+        })
+        .collect()
+}
+
+#[test]
+fn plot_legend_hides_no_point_units_engineering_and_log_axes() {
+    let d = scratch("legend_units");
+    let runs = d.join("runs.parquet");
+    // A line that rises to the right: the legend must not go upper right.
+    write_runs(&runs, &speed_sweep(1.177e8), Some(&seed_study()));
+    let out = d.join("fig.svg");
+    let o = trackdyn(&[
+        "plot",
+        runs.to_str().unwrap(),
+        "--y",
+        "contact_force_max_n",
+        "--y",
+        "impact_factor",
+        "--units",
+        "engineering",
+        "-o",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let svg = std::fs::read_to_string(&out).unwrap();
+    let (x, y, w, h) = svg_legend_box(&svg).expect("a legend box");
+    let inside: Vec<_> =
+        svg_points(&svg).into_iter().filter(|p| p.0 >= x && p.0 <= x + w && p.1 >= y && p.1 <= y + h).collect();
+    assert!(inside.is_empty(), "the legend at {x},{y} {w}x{h} covers {inside:?}");
+    let texts = svg_texts(&svg);
+    let has = |t: &str| texts.iter().any(|s| s == t);
+    // 1 km/h = 1/3.6 m/s: the report's 37.17 m/s is 133.8 km/h; forces in kN.
+    assert!(has("train.speed [km/h]") && has("contact_force_max [kN]") && has("n=1: 133.8 km/h"), "{texts:?}");
+    // The fixture's forces run from 105 to 175 kN: ticks in kN, not 1.2e5.
+    assert!(texts.iter().any(|t| t == "120" || t == "120.0") && !texts.iter().any(|t| t.contains("e5")), "{texts:?}");
+
+    let o = trackdyn(&[
+        "plot",
+        runs.to_str().unwrap(),
+        "--x",
+        "train.speed",
+        "--y",
+        "impact_factor",
+        "--log-x",
+        "--no-resonance",
+        "-o",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let texts = svg_texts(&std::fs::read_to_string(&out).unwrap());
+    // 10..150 m/s on a log axis: ticks at 10, 20, 50, 100.
+    for t in ["10", "20", "50", "100"] {
+        assert!(texts.iter().any(|s| s == t), "log tick {t}: {texts:?}");
+    }
+}
+
+#[test]
+fn plot_refuses_a_line_with_several_y_at_one_x() {
+    let d = scratch("sawtooth");
+    let runs = d.join("runs.parquet");
+    let mut rows = speed_sweep(1.177e8);
+    rows.extend(speed_sweep(2.0e8));
+    write_runs(&runs, &rows, None);
+    let out = d.join("fig.svg");
+    let o = trackdyn(&["plot", runs.to_str().unwrap(), "--y", "impact_factor", "-o", out.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("would zig-zag") && stderr(&o).contains("--group track.pads.stiffness"),
+        "{}",
+        stderr(&o)
+    );
+    assert!(!out.exists());
 }
 
 #[test]
@@ -252,7 +368,10 @@ fn plot_puts_columns_of_different_units_into_stacked_panels() {
     let svg = std::fs::read_to_string(&out).unwrap();
     assert_eq!(svg_series(&svg).len(), 2);
     let texts = svg_texts(&svg);
-    assert!(texts.iter().any(|t| t == "impact_factor [-]") && texts.iter().any(|t| t == "contact_force_max_n [N]"));
+    assert!(
+        texts.iter().any(|t| t == "impact_factor [-]") && texts.iter().any(|t| t == "contact_force_max [N]"),
+        "{texts:?}"
+    );
     assert!(!texts.iter().any(|t| t.starts_with("n=")), "--no-resonance: {texts:?}");
 }
 
@@ -351,8 +470,12 @@ fn write_fixture_history(path: &Path, steps: usize) {
         ("vehicle_0.sprung_acceleration_m_s2".to_string(), "m/s^2", t.iter().map(|t| (60.0 * t).sin()).collect()),
     ];
     let model = serde_json::json!({"train": {"speed": 37.0}});
-    trackdyn_study::history::write_history(path, &columns, &[("trackdyn.model".to_string(), model.to_string())])
-        .unwrap();
+    // The evaluation window as `simulate` stores it: the front passes 0.925..1.48 m at
+    // 0.025..0.04 s.
+    let results = serde_json::json!({"window_start_m": 0.925, "window_end_m": 1.48});
+    let meta =
+        [("trackdyn.model".to_string(), model.to_string()), ("trackdyn.results".to_string(), results.to_string())];
+    trackdyn_study::history::write_history(path, &columns, &meta).unwrap();
 }
 
 #[test]
@@ -370,19 +493,24 @@ fn plot_history_draws_one_panel_per_unit_and_every_history() {
     assert_eq!(series.len(), 4, "{series:?}");
     assert!(series.iter().all(|s| s.1 == 1000), "{series:?}");
     let texts = svg_texts(&svg);
-    // Axes by quantity and unit, the legend naming every column.
+    // Axes by quantity and unit, the legend naming every column (its unit is on the axis).
     for label in [
-        "time_s [s]",
+        "time [s]",
         "deflection [m]",
-        "contact force [N]",
-        "acceleration [m/s^2]",
-        "rail_deflection_m",
-        "wheel_0.contact_force_n",
-        "wheel_1.contact_force_n",
-        "vehicle_0.sprung_acceleration_m_s2",
+        "force [N]",
+        "acceleration [m/s²]",
+        "rail_deflection",
+        "wheel_0.contact_force",
+        "wheel_1.contact_force",
+        "vehicle_0.sprung_acceleration",
+        "evaluation window of the maxima (train front)",
     ] {
         assert!(texts.iter().any(|t| t == label), "{label}: {texts:?}");
     }
+    // The window shaded in each of the three panels, from 0.025 s to 0.04 s.
+    let doc = roxmltree::Document::parse(&svg).unwrap();
+    let bands = doc.descendants().filter(|n| n.has_tag_name("rect") && n.attribute("fill") == Some("#E8E8E8")).count();
+    assert!(bands >= 3, "{bands} bands");
     assert!(texts.iter().any(|t| t.contains("train.speed = 37 m/s")), "title: {texts:?}");
 
     let png_path = d.join("h.png");
@@ -441,8 +569,8 @@ fn plot_history_of_a_real_simulation_keeps_its_extremes() {
     // Thinned to at most 3 points per pixel column (+1 for the last point) of the 1200 px image.
     assert!(series[0].1 > 100 && series[0].1 <= 3 * 1200 + 1, "{series:?}");
     let texts = svg_texts(&svg);
-    assert!(texts.iter().any(|t| t == "front_position_m [m]"), "{texts:?}");
-    assert!(texts.iter().any(|t| t == "rail_deflection_m"), "legend: {texts:?}");
+    assert!(texts.iter().any(|t| t == "front_position [m]"), "{texts:?}");
+    assert!(texts.iter().any(|t| t == "rail_deflection"), "legend: {texts:?}");
     assert!(texts.iter().any(|t| t.contains("train.speed = 150 m/s")), "{texts:?}");
 }
 

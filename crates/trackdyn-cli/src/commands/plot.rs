@@ -9,18 +9,23 @@ use trackdyn_solver::resonance::Resonance;
 
 use crate::plot::figure::{self, Figure, LegendPosition, Panel, Series};
 use crate::plot::table::{Column, Table};
-use crate::plot::{axis_label, group_by_unit, panel_label, parse_size, resonance};
+use crate::plot::units::{Shown, Units, bare_name};
+use crate::plot::{axis_label, group_by_unit, panel_label, parse_size, resonance, short_number};
 
 /// Plot result columns of a study against a parameter, to PNG or SVG.
 ///
 /// Reads `runs.parquet` (or the DIR that `trackdyn run STUDY --out DIR` wrote) and draws one
-/// line per y column, per --group value and per input, sorted by x. Axis labels carry the
-/// units stored in the file. Runs with status `failed` are skipped and counted on stderr.
-/// Y columns of different units go into stacked panels.
+/// line per y column, per --group value and per input, sorted by x (a line with several y at
+/// one x is refused: another parameter varies along it; --group it). Axis labels carry the
+/// units stored in the file, or with --units engineering kN, mm, km/h and MN/m. Runs with
+/// status `failed` are skipped and counted on stderr. Y columns of different units go into
+/// stacked panels. Lines of few points get a dot at each run; the legend goes where it hides
+/// no data, or outside the axes.
 ///
 /// When x is `train.speed`, the report's loaded-track resonance estimate (eq. 5–7,
 /// V_res = n·L_spr·f for n = 1, 2, 3; see `trackdyn resonance`) is drawn as dashed vertical
-/// lines. The model comes from --model FILE if given, else from the study stored in the file's
+/// lines, in the colour of their line where the groups of --group have speeds of their own.
+/// The model comes from --model FILE if given, else from the study stored in the file's
 /// metadata (key `trackdyn.study`, or `trackdyn.model`); without either the lines are left out
 /// with a note.
 ///
@@ -59,9 +64,19 @@ pub struct Args {
     /// Leave the resonance lines out.
     #[arg(long)]
     no_resonance: bool,
-    /// Legend position.
-    #[arg(long, value_enum, value_name = "WHERE", default_value = "upper-left")]
+    /// Legend position: `auto` puts it in a corner that hides no data, else outside.
+    #[arg(long, value_enum, value_name = "WHERE", default_value = "auto")]
     legend: LegendPosition,
+    /// Units on the axes and in the legend: `si` as stored, `engineering` in kN, mm
+    /// (deflections), km/h and MN/m.
+    #[arg(long, value_enum, value_name = "UNITS", default_value = "si")]
+    units: Units,
+    /// Logarithmic x axis (e.g. a logspace sweep of pad stiffness); x <= 0 is left out.
+    #[arg(long)]
+    log_x: bool,
+    /// Logarithmic y axes; y <= 0 is left out.
+    #[arg(long)]
+    log_y: bool,
     /// Image size in pixels [default: 1200x800, taller with stacked panels].
     #[arg(long, value_name = "WxH", value_parser = parse_size)]
     size: Option<(u32, u32)>,
@@ -76,8 +91,11 @@ Examples:
   trackdyn plot out/panels out/continuous --label \"slab panels\" --label \"continuous slab\" \\
       --y contact_force_increase -o fig7.svg
 
-  # one line per pad stiffness of a two-parameter sweep
-  trackdyn plot out/pads --y impact_factor --group track.pads.stiffness -o pads.png
+  # one line per pad stiffness of a two-parameter sweep, in kN, mm, km/h and MN/m
+  trackdyn plot out/pads --y impact_factor --group track.pads.stiffness --units engineering -o pads.png
+
+  # a logspace sweep of pad stiffness on a log axis
+  trackdyn plot out/stiffness --x track.pads.stiffness --y contact_force_max_n --log-x -o k.svg
 
   # see which columns there are: give any name, the error lists them
   trackdyn plot out/panels --y list -o x.png";
@@ -115,52 +133,26 @@ pub fn run(a: Args) -> anyhow::Result<ExitCode> {
         warn_varying(inp, &a);
     }
 
-    let first = &inputs[0].table;
-    let x_unit = first.column(&a.x)?.unit.clone();
-    let y_cols: Vec<&Column> = a.ys.iter().map(|y| first.column(y)).collect::<anyhow::Result<_>>()?;
-    let multi_input = inputs.len() > 1;
-    let mut panels = Vec::new();
-    let mut dropped = 0usize;
-    for (unit, cols) in group_by_unit(&y_cols, |c| c.unit.as_str()) {
-        let names: Vec<&str> = cols.iter().map(|c| c.name.as_str()).collect();
-        let mut series = Vec::new();
-        for inp in &inputs {
-            let x = inp.table.column(&a.x)?;
-            for (glabel, rows) in groups(inp, a.group.as_deref())? {
-                for y in &names {
-                    let yc = inp.table.column(y)?;
-                    let mut points: Vec<(f64, f64)> = rows
-                        .iter()
-                        .filter_map(|&r| Some((x.number(r)?, yc.number(r)?)))
-                        .filter(|p| p.0.is_finite() && p.1.is_finite())
-                        .collect();
-                    dropped += rows.len() - points.len();
-                    points.sort_by(|p, q| p.0.total_cmp(&q.0));
-                    let mut parts = Vec::new();
-                    if multi_input {
-                        parts.push(inp.label.clone());
-                    }
-                    if let Some(g) = &glabel {
-                        parts.push(g.clone());
-                    }
-                    if names.len() > 1 || parts.is_empty() {
-                        parts.push(y.to_string());
-                    }
-                    series.push(Series { label: parts.join(", "), points });
-                }
-            }
-        }
-        panels.push(Panel { y_label: panel_label(&names, &unit), series });
-    }
-
-    let markers = if a.x == "train.speed" && !a.no_resonance { resonance_markers(&inputs, &a)? } else { Vec::new() };
+    let (panels, first_series, dropped) = build_panels(&inputs, &a)?;
+    let x_col = inputs[0].table.column(&a.x)?;
+    let x_shown = a.units.show(&a.x, &x_col.unit);
+    let estimates =
+        if a.x == "train.speed" && !a.no_resonance { resonance_estimates(&inputs, &a)? } else { Vec::new() };
+    let coloured: Vec<(Option<usize>, Resonance)> = estimates
+        .into_iter()
+        .map(|(key, r)| (first_series.iter().find(|(k, _)| *k == key).map(|(_, i)| *i), r))
+        .collect();
+    let markers = resonance::markers(&coloured, &x_shown);
     let fig = Figure {
         title: a.title.clone().unwrap_or_else(|| default_title(&inputs, &a)),
-        x_label: axis_label(&a.x, &x_unit),
-        marker_legend: (!markers.is_empty()).then(|| "resonance estimate V = n·L_spr·f (report eq. 5–7)".to_string()),
+        x_label: axis_label(bare_name(&a.x, &x_col.unit), &x_shown.unit),
+        marker_legend: (!markers.is_empty()).then(|| marker_legend(&markers)),
         markers,
+        bands: Vec::new(),
         panels,
         legend: a.legend,
+        log_x: a.log_x,
+        log_y: a.log_y,
     };
     let size = a.size.unwrap_or_else(|| figure::default_size(fig.panels.len()));
     figure::render(&fig, &a.output, size)?;
@@ -176,6 +168,98 @@ pub fn run(a: Args) -> anyhow::Result<ExitCode> {
         eprintln!("left out {dropped} points with a null or non-finite value");
     }
     Ok(ExitCode::SUCCESS)
+}
+
+fn marker_legend(markers: &[figure::Marker]) -> String {
+    let base = "resonance estimate V = n·L_spr·f (report eq. 5–7)";
+    if markers.iter().any(|m| m.series.is_some()) {
+        format!("{base}, coloured like its line")
+    } else {
+        base.to_string()
+    }
+}
+
+/// (input index, group label) of a line, to match resonance estimates with their line.
+type LineKey = (usize, Option<String>);
+
+/// The panels (one per unit of the y columns), the index in the first panel of each line's
+/// first series, and the number of points left out.
+fn build_panels(inputs: &[Input], a: &Args) -> anyhow::Result<(Vec<Panel>, Vec<(LineKey, usize)>, usize)> {
+    let first = &inputs[0].table;
+    let x_unit = first.column(&a.x)?.unit.clone();
+    let x_shown = a.units.show(&a.x, &x_unit);
+    let y_cols: Vec<&Column> = a.ys.iter().map(|y| first.column(y)).collect::<anyhow::Result<_>>()?;
+    let mut panels = Vec::new();
+    let mut first_series = Vec::new();
+    let mut dropped = 0usize;
+    for (unit, cols) in group_by_unit(&y_cols, |c| c.unit.as_str()) {
+        let names: Vec<&str> = cols.iter().map(|c| c.name.as_str()).collect();
+        let y_shown = a.units.show(names[0], &unit);
+        let mut series = Vec::new();
+        for (ii, inp) in inputs.iter().enumerate() {
+            let x = inp.table.column(&a.x)?;
+            for (glabel, rows) in groups(inp, a.group.as_deref(), a.units)? {
+                if panels.is_empty() {
+                    first_series.push(((ii, glabel.clone()), series.len()));
+                }
+                for y in &names {
+                    let yc = inp.table.column(y)?;
+                    let y_shown = a.units.show(y, &yc.unit);
+                    let mut points: Vec<(f64, f64)> = rows
+                        .iter()
+                        .filter_map(|&r| Some((x.number(r)? * x_shown.factor, yc.number(r)? * y_shown.factor)))
+                        .filter(|p| p.0.is_finite() && p.1.is_finite())
+                        .collect();
+                    dropped += rows.len() - points.len();
+                    points.sort_by(|p, q| p.0.total_cmp(&q.0));
+                    let label = series_label(inputs.len() > 1, &inp.label, glabel.as_deref(), y, &yc.unit, names.len());
+                    check_one_y_per_x(&points, &label, inp, a)?;
+                    series.push(Series { label, points });
+                }
+            }
+        }
+        let bare: Vec<&str> = names.iter().map(|n| bare_name(n, &unit)).collect();
+        panels.push(Panel {
+            y_label: panel_label(&bare, &y_shown.unit),
+            y_label_short: axis_label(if unit == "1" { "value" } else { crate::plot::quantity(&unit) }, &y_shown.unit),
+            series,
+        });
+    }
+    Ok((panels, first_series, dropped))
+}
+
+/// The legend label of a line: the input (with several), the group, the y column (with
+/// several, or when nothing else names it).
+fn series_label(multi_input: bool, input: &str, group: Option<&str>, y: &str, unit: &str, n_y: usize) -> String {
+    let mut parts = Vec::new();
+    if multi_input {
+        parts.push(input.to_string());
+    }
+    if let Some(g) = group {
+        parts.push(g.to_string());
+    }
+    if n_y > 1 || parts.is_empty() {
+        parts.push(bare_name(y, unit).to_string());
+    }
+    parts.join(", ")
+}
+
+/// Refuse a line that has several y values at one x: another parameter varies along it, and
+/// sorted by x it would draw a sawtooth.
+fn check_one_y_per_x(points: &[(f64, f64)], label: &str, inp: &Input, a: &Args) -> anyhow::Result<()> {
+    let repeated = points.windows(2).filter(|w| w[0].0 == w[1].0 && w[0].1 != w[1].1).count();
+    if repeated == 0 {
+        return Ok(());
+    }
+    let varying = varying_parameters(inp, a);
+    let hint = match varying.first() {
+        Some(v) => format!("`{}` varies too: pass --group {v} to draw one line per value", varying.join("`, `")),
+        None => "pass --group COLUMN with the column that tells these runs apart".to_string(),
+    };
+    bail!(
+        "the line `{label}` of {} has several y values at {repeated} of its x values, so it would zig-zag: {hint}",
+        inp.table.path.display()
+    )
 }
 
 /// The `runs.parquet` of an argument: the file itself, or DIR/runs.parquet.
@@ -226,7 +310,7 @@ fn study_name(t: &Table) -> Option<String> {
 
 /// The plotted rows of an input split by the group column: (legend part, rows), groups sorted
 /// by value; one unlabelled group without --group.
-fn groups(inp: &Input, group: Option<&str>) -> anyhow::Result<Vec<(Option<String>, Vec<usize>)>> {
+fn groups(inp: &Input, group: Option<&str>, units: Units) -> anyhow::Result<Vec<(Option<String>, Vec<usize>)>> {
     let Some(g) = group else { return Ok(vec![(None, inp.ok.clone())]) };
     let col = inp.table.column(g)?;
     let mut keys: Vec<(Option<f64>, String, Vec<usize>)> = Vec::new();
@@ -241,17 +325,35 @@ fn groups(inp: &Input, group: Option<&str>) -> anyhow::Result<Vec<(Option<String
         (Some(x), Some(y)) => x.total_cmp(&y),
         _ => a.1.cmp(&b.1),
     });
-    let unit = match col.unit.as_str() {
-        "" | "1" => String::new(),
-        u => format!(" {u}"),
-    };
-    Ok(keys.into_iter().map(|(_, l, rows)| (Some(format!("{g} = {l}{unit}")), rows)).collect())
+    let shown = units.show(g, &col.unit);
+    Ok(keys.into_iter().map(|(v, l, rows)| (Some(group_label(g, v, &l, &shown)), rows)).collect())
+}
+
+/// `track.pads.stiffness = 53.48 MN/m`: the value in the shown unit, to 4 significant digits.
+fn group_label(g: &str, value: Option<f64>, text: &str, shown: &Shown) -> String {
+    let v = value.map_or_else(|| text.to_string(), |v| short_number(v * shown.factor));
+    match shown.unit.as_str() {
+        "" | "1" => format!("{g} = {v}"),
+        u => format!("{g} = {v} {u}"),
+    }
 }
 
 /// Note swept parameters that vary inside one line: the line would zig-zag. Parameters are the
 /// fields with role `parameter` (or, in tables without roles, the dotted column names; per-wheel
 /// and per-vehicle results such as `wheel_0.contact_force_max_n` have role `result`).
 fn warn_varying(inp: &Input, a: &Args) {
+    for name in varying_parameters(inp, a) {
+        eprintln!(
+            "note: `{name}` takes several values in {} and is not on an axis: pass --group {name} to draw one line per value",
+            inp.table.path.display()
+        );
+    }
+}
+
+/// The parameters that take several values among the plotted rows and are neither x nor the
+/// group.
+fn varying_parameters(inp: &Input, a: &Args) -> Vec<String> {
+    let mut out = Vec::new();
     for c in &inp.table.columns {
         let parameter = if c.role.is_empty() { c.name.contains('.') } else { c.role == "parameter" };
         if !parameter || c.name == a.x || Some(&c.name) == a.group.as_ref() || !c.is_numeric() {
@@ -261,15 +363,10 @@ fn warn_varying(inp: &Input, a: &Args) {
         vals.sort();
         vals.dedup();
         if vals.len() > 1 {
-            eprintln!(
-                "note: `{}` takes {} values in {} and is not on an axis: pass --group {} to draw one line per value",
-                c.name,
-                vals.len(),
-                inp.table.path.display(),
-                c.name
-            );
+            out.push(c.name.clone());
         }
     }
+    out
 }
 
 fn default_title(inputs: &[Input], a: &Args) -> String {
@@ -282,15 +379,15 @@ fn default_title(inputs: &[Input], a: &Args) -> String {
     t
 }
 
-/// The resonance markers for all inputs (and groups, where the group column is a model
-/// parameter), or none with a note on stderr saying how to get them.
-fn resonance_markers(inputs: &[Input], a: &Args) -> anyhow::Result<Vec<figure::Marker>> {
+/// The resonance estimates of every line (input and group, where the group column is a model
+/// parameter; else one per input), or none with a note on stderr saying how to get them.
+fn resonance_estimates(inputs: &[Input], a: &Args) -> anyhow::Result<Vec<(LineKey, Resonance)>> {
     let explicit = match &a.model {
         Some(p) => Some(resonance::model_from_file(p)?),
         None => None,
     };
-    let mut estimates: Vec<(String, Resonance)> = Vec::new();
-    for inp in inputs {
+    let mut estimates = Vec::new();
+    for (ii, inp) in inputs.iter().enumerate() {
         let model = match &explicit {
             Some(m) => m.clone(),
             None => match resonance::model_from_metadata(&inp.table.metadata) {
@@ -312,36 +409,25 @@ fn resonance_markers(inputs: &[Input], a: &Args) -> anyhow::Result<Vec<figure::M
                 }
             },
         };
-        let prefix = if inputs.len() > 1 { inp.label.clone() } else { String::new() };
         let mut per_group = Vec::new();
         if let Some(g) = a.group.as_deref().filter(|g| g.contains('.')) {
-            let col = inp.table.column(g)?;
-            let mut vals: Vec<String> = inp.ok.iter().map(|&r| col.label(r)).collect();
-            vals.dedup();
-            vals.sort();
-            vals.dedup();
-            for v in vals {
+            for (label, rows) in groups(inp, Some(g), a.units)? {
+                let v = inp.table.column(g)?.label(rows[0]);
                 // A group column that is not a model path (or an invalid value) falls back to the
                 // base model below.
                 if let Ok(Some(r)) = resonance::estimate(&model, &[format!("{g}={v}")]) {
-                    // The value alone (with its unit): the legend says which column it is.
-                    let value = match col.unit.as_str() {
-                        "" | "1" => v.clone(),
-                        u => format!("{v} {u}"),
-                    };
-                    let origin = [prefix.as_str(), &value]
-                        .iter()
-                        .filter(|s| !s.is_empty())
-                        .copied()
-                        .collect::<Vec<_>>()
-                        .join(", ");
-                    per_group.push((origin, r));
+                    per_group.push(((ii, label), r));
                 }
             }
         }
         if per_group.is_empty() {
             match resonance::estimate(&model, &[]) {
-                Ok(Some(r)) => per_group.push((prefix, r)),
+                Ok(Some(r)) => {
+                    // Without groups the input's one line is the key; with groups that are not
+                    // model paths, the estimate belongs to no single line.
+                    let key = if a.group.is_none() { (ii, None) } else { (ii, Some(String::new())) };
+                    per_group.push((key, r));
+                }
                 Ok(None) => {
                     eprintln!("note: the model of {} has no rail pads: no resonance estimate", inp.table.path.display())
                 }
@@ -353,5 +439,5 @@ fn resonance_markers(inputs: &[Input], a: &Args) -> anyhow::Result<Vec<figure::M
         }
         estimates.extend(per_group);
     }
-    Ok(resonance::markers(&estimates))
+    Ok(estimates)
 }

@@ -6,9 +6,10 @@ use std::process::ExitCode;
 
 use anyhow::bail;
 
-use crate::plot::figure::{self, Figure, LegendPosition, Panel, Series};
+use crate::plot::figure::{self, Band, Figure, LegendPosition, Panel, Series};
 use crate::plot::table::{Column, Table, format_number};
-use crate::plot::{axis_label, group_by_unit, parse_size};
+use crate::plot::units::{Units, bare_name};
+use crate::plot::{axis_label, group_by_unit, parse_size, quantity};
 
 /// Columns of a history file that are axes, not histories.
 const AXES: [&str; 2] = ["time_s", "front_position_m"];
@@ -25,7 +26,10 @@ const AXES: [&str; 2] = ["time_s", "front_position_m"];
 ///
 /// By default every history is drawn against time, one stacked panel per unit (deflection [m],
 /// force [N], acceleration [m/s^2], ...); pick some with --y. Long histories are thinned for
-/// drawing so that every maximum and minimum is kept.
+/// drawing so that every maximum and minimum is kept. The evaluation window over which the
+/// run's wheel and vehicle maxima are taken (`output.evaluation_window`, stored with the
+/// history) is shaded: the stretch of track on a position axis, the time the train front
+/// spends in it on a time axis. The legend goes where it hides no trace, else outside.
 ///
 /// Run `trackdyn plot-history --help` for examples.
 #[derive(clap::Args)]
@@ -47,9 +51,12 @@ pub struct Args {
     /// Title (default: the file name and the train speed stored with it).
     #[arg(long)]
     title: Option<String>,
-    /// Legend position.
-    #[arg(long, value_enum, value_name = "WHERE", default_value = "upper-right")]
+    /// Legend position: `auto` puts it in a corner that hides no data, else outside.
+    #[arg(long, value_enum, value_name = "WHERE", default_value = "auto")]
     legend: LegendPosition,
+    /// Units on the axes: `si` as stored, `engineering` in kN and mm (deflections).
+    #[arg(long, value_enum, value_name = "UNITS", default_value = "si")]
+    units: Units,
     /// Image size in pixels [default: 1200x800, taller with stacked panels].
     #[arg(long, value_name = "WxH", value_parser = parse_size)]
     size: Option<(u32, u32)>,
@@ -101,30 +108,37 @@ pub fn run(a: Args) -> anyhow::Result<ExitCode> {
         bail!("{} has no time steps", a.input.display());
     }
 
+    let x_shown = a.units.show(&x.name, &x.unit);
     let mut panels = Vec::new();
     let mut dropped = 0usize;
     for (unit, cols) in group_by_unit(&ys, |c| c.unit.as_str()) {
+        let y_shown = a.units.show(&cols[0].name, &unit);
         let series = cols
             .iter()
             .map(|c| {
+                let f = a.units.show(&c.name, &c.unit).factor;
                 let points: Vec<(f64, f64)> = (0..table.rows)
-                    .filter_map(|r| Some((x.number(r)?, c.number(r)?)))
+                    .filter_map(|r| Some((x.number(r)? * x_shown.factor, c.number(r)? * f)))
                     .filter(|p| p.0.is_finite() && p.1.is_finite())
                     .collect();
                 dropped += table.rows - points.len();
-                Series { label: c.name.clone(), points }
+                Series { label: bare_name(&c.name, &c.unit).to_string(), points }
             })
             .collect();
-        panels.push(Panel { y_label: axis_label(quantity(&unit), &unit), series });
+        let label = axis_label(quantity(&unit), &y_shown.unit);
+        panels.push(Panel { y_label: label.clone(), y_label_short: label, series });
     }
 
     let fig = Figure {
         title: a.title.clone().unwrap_or_else(|| default_title(&table)),
-        x_label: axis_label(&x.name, &x.unit),
+        x_label: axis_label(bare_name(&x.name, &x.unit), &x_shown.unit),
         panels,
         markers: Vec::new(),
         marker_legend: None,
+        bands: window_band(&table, x, x_shown.factor).into_iter().collect(),
         legend: a.legend,
+        log_x: false,
+        log_y: false,
     };
     let size = a.size.unwrap_or_else(|| figure::default_size(fig.panels.len()));
     figure::render(&fig, &a.output, size)?;
@@ -141,16 +155,22 @@ pub fn run(a: Args) -> anyhow::Result<ExitCode> {
     Ok(ExitCode::SUCCESS)
 }
 
-/// What the histories of a unit are, for the y axis (the legend names each column): column
-/// names such as `vehicle_0.sprung_acceleration_m_s2` are too long for a stacked panel's axis.
-fn quantity(unit: &str) -> &'static str {
-    match unit {
-        "m" => "deflection",
-        "N" => "contact force",
-        "m/s^2" => "acceleration",
-        "rad/s^2" => "pitch acceleration",
-        _ => "value",
-    }
+/// The evaluation window stored with the history (`trackdyn.results`: `window_start_m`,
+/// `window_end_m`) on the x axis: as it is against `front_position_m`, the times the front
+/// enters and leaves it against `time_s`; `None` if the file does not say.
+fn window_band(t: &Table, x: &Column, factor: f64) -> Option<Band> {
+    let results: serde_json::Value = serde_json::from_str(t.metadata.get("trackdyn.results")?).ok()?;
+    let (s, e) = (results.get("window_start_m")?.as_f64()?, results.get("window_end_m")?.as_f64()?);
+    let (x0, x1) = match x.name.as_str() {
+        "front_position_m" => (s, e),
+        _ => {
+            let front = t.columns.iter().find(|c| c.name == "front_position_m")?;
+            let at = |p: f64| (0..t.rows).find(|&r| front.number(r).is_some_and(|f| f >= p)).and_then(|r| x.number(r));
+            (at(s)?, at(e).or_else(|| x.number(t.rows - 1))?)
+        }
+    };
+    let label = "evaluation window of the maxima (train front)".to_string();
+    Some(Band { x0: x0 * factor, x1: x1 * factor, label })
 }
 
 /// `time histories: FILE` and, where the file stores its model, the train speed.

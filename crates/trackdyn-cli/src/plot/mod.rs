@@ -11,13 +11,14 @@ pub mod figure;
 pub mod font;
 pub mod resonance;
 pub mod table;
+pub mod units;
 
 /// An axis label: the column name and its unit in brackets, `[-]` for dimensionless (`1`).
 pub fn axis_label(name: &str, unit: &str) -> String {
     match unit {
         "" => name.to_string(),
         "1" => format!("{name} [-]"),
-        u => format!("{name} [{u}]"),
+        u => format!("{name} [{}]", u.replace("^2", "²")),
     }
 }
 
@@ -40,6 +41,36 @@ pub fn group_by_unit<T>(items: &[T], unit: impl Fn(&T) -> &str) -> Vec<(String, 
 pub fn panel_label(names: &[&str], unit: &str) -> String {
     let joined = names.join(", ");
     if joined.chars().count() <= 48 { axis_label(&joined, unit) } else { axis_label("value", unit) }
+}
+
+/// What the columns of a unit are, for an axis whose legend names each column.
+pub fn quantity(unit: &str) -> &'static str {
+    match unit {
+        "m" => "deflection",
+        "N" => "force",
+        "m/s^2" => "acceleration",
+        "rad/s^2" => "pitch acceleration",
+        "m/s" => "speed",
+        "N/m" => "stiffness",
+        "s" => "time",
+        _ => "value",
+    }
+}
+
+/// A number to 4 significant digits, no trailing zeros, for legends (`53.48`, `1.177e8`).
+pub fn short_number(x: f64) -> String {
+    if x == 0.0 || !x.is_finite() {
+        return x.to_string();
+    }
+    let a = x.abs();
+    if !(1e-3..1e6).contains(&a) {
+        let s = format!("{x:.3e}");
+        let (m, e) = s.split_once('e').unwrap_or((&s, "0"));
+        let m = if m.contains('.') { m.trim_end_matches('0').trim_end_matches('.') } else { m };
+        return format!("{m}e{e}");
+    }
+    let s = format!("{:.*}", (3 - a.log10().floor() as i64).max(0) as usize, x);
+    if s.contains('.') { s.trim_end_matches('0').trim_end_matches('.').to_string() } else { s }
 }
 
 /// Parse `WIDTHxHEIGHT` in pixels, e.g. `1600x900`.
@@ -68,6 +99,15 @@ mod tests {
         assert_eq!(g.len(), 2);
         assert_eq!(g[0].0, "N");
         assert_eq!(g[0].1.iter().map(|i| i.0).collect::<Vec<_>>(), ["f0", "f1"]);
+    }
+
+    #[test]
+    fn short_numbers() {
+        assert_eq!(short_number(53.483823012), "53.48");
+        assert_eq!(short_number(5.33483823012e7), "5.335e7");
+        assert_eq!(short_number(1.177e8), "1.177e8");
+        assert_eq!(short_number(37.0), "37");
+        assert_eq!(short_number(0.6), "0.6");
     }
 
     #[test]

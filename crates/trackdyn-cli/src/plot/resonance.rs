@@ -22,6 +22,7 @@ use trackdyn_study::model_file;
 
 use super::figure::Marker;
 use super::table::format_number;
+use super::units::Shown;
 
 /// Metadata keys searched for the model, in order.
 pub const METADATA_KEYS: [&str; 2] = ["trackdyn.study", "trackdyn.model"];
@@ -62,25 +63,23 @@ pub fn estimate(model: &Value, sets: &[String]) -> anyhow::Result<Option<Resonan
     Ok(m.resonance())
 }
 
-/// Markers for V_res = n·L_spr·f (n = 1, 2, 3) of each estimate, the `origin` (e.g. a
-/// group label) appended where the estimates differ. Speeds equal within 1e-9 relative are
-/// drawn once.
-pub fn markers(estimates: &[(String, Resonance)]) -> Vec<Marker> {
+/// Markers for V_res = n·L_spr·f (n = 1, 2, 3) of each estimate, at the speed shown on the
+/// axis (`shown`: m/s or km/h). Each estimate carries the series its line is drawn in: where
+/// the estimates differ, every marker takes the colour of its series; where they are all the
+/// same, the lines are grey. Speeds equal within 1e-9 relative are drawn once.
+pub fn markers(estimates: &[(Option<usize>, Resonance)], shown: &Shown) -> Vec<Marker> {
     let mut out: Vec<Marker> = Vec::new();
     let distinct = estimates
         .windows(2)
         .any(|w| !same(w[0].1.frequency, w[1].1.frequency) || !same(w[0].1.spacing, w[1].1.spacing));
-    for (origin, r) in estimates {
+    for (series, r) in estimates {
         for n in 1..=3 {
-            let x = r.speed(n);
+            let x = r.speed(n) * shown.factor;
             if out.iter().any(|m| same(m.x, x)) {
                 continue;
             }
-            let mut label = format!("n={n}: {} m/s", format_number((x * 10.0).round() / 10.0));
-            if distinct && !origin.is_empty() {
-                label.push_str(&format!(" ({origin})"));
-            }
-            out.push(Marker { x, label });
+            let label = format!("n={n}: {} {}", format_number((x * 10.0).round() / 10.0), shown.unit);
+            out.push(Marker { x, label, series: if distinct { *series } else { None } });
         }
     }
     out
@@ -106,11 +105,14 @@ mod tests {
         let (model, key) = model_from_metadata(&meta).unwrap().unwrap();
         assert_eq!(key, "trackdyn.study");
         let r = estimate(&model, &[]).unwrap().unwrap();
-        let m = markers(&[(String::new(), r)]);
+        let m = markers(&[(None, r.clone())], &Shown { factor: 1.0, unit: "m/s".into() });
         let xs: Vec<f64> = m.iter().map(|m| (m.x * 100.0).round() / 100.0).collect();
-        // The report's eq. 5–7 values (DESIGN §1): 37.17, 74.33, 111.50 m/s.
+        // The report's eq. 5–7 values: 37.17, 74.33, 111.50 m/s.
         assert_eq!(xs, [37.17, 74.33, 111.5]);
         assert_eq!(m[0].label, "n=1: 37.2 m/s");
+        // In km/h (1 m/s = 3.6 km/h): 37.17 m/s is 133.8 km/h.
+        let kmh = markers(&[(None, r)], &Shown { factor: 3.6, unit: "km/h".into() });
+        assert_eq!(kmh[0].label, "n=1: 133.8 km/h");
     }
 
     #[test]
@@ -118,12 +120,16 @@ mod tests {
         let base = seed_model();
         let a = estimate(&base, &["track.pads.stiffness=1.177e8".into()]).unwrap().unwrap();
         let b = estimate(&base, &["track.pads.stiffness=2e8".into()]).unwrap().unwrap();
-        let same_twice = markers(&[("a".into(), a.clone()), ("a again".into(), a.clone())]);
+        let si = Shown { factor: 1.0, unit: "m/s".into() };
+        let same_twice = markers(&[(Some(0), a.clone()), (Some(1), a.clone())], &si);
         assert_eq!(same_twice.len(), 3);
-        assert!(!same_twice[0].label.contains('('));
-        let m = markers(&[("soft".into(), a), ("stiff".into(), b)]);
+        assert!(same_twice.iter().all(|m| m.series.is_none()), "one estimate: grey lines");
+        let m = markers(&[(Some(0), a), (Some(1), b)], &si);
         assert_eq!(m.len(), 6);
-        assert!(m[3].label.ends_with("(stiff)"), "{}", m[3].label);
+        assert_eq!(
+            m.iter().map(|m| m.series).collect::<Vec<_>>(),
+            [Some(0), Some(0), Some(0), Some(1), Some(1), Some(1)]
+        );
     }
 
     #[test]
