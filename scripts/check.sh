@@ -1,8 +1,20 @@
 #!/usr/bin/env bash
 # The gate: formatting, lints, then every test (unit, validation, end-to-end) in release mode,
 # so that the validation runs take seconds and CI builds the workspace once.
+#
+# The schema and README-snippet tests need Python with jsonschema, DuckDB, pandas, polars and
+# pyarrow: they are installed once into target/pyenv (reused by later runs) and the tests are
+# told to require them. TRACKDYN_SKIP_PYTHON=1 skips the install (the tests then skip those
+# checks and say so).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 cargo fmt --all -- --check
 cargo clippy --release --workspace --all-targets -- -D warnings
+if [ "${TRACKDYN_SKIP_PYTHON:-0}" != 1 ]; then
+    if [ ! -x target/pyenv/bin/python ] || ! target/pyenv/bin/python -c "import jsonschema, duckdb, pandas, polars, pyarrow" 2>/dev/null; then
+        python3 -m venv target/pyenv
+        target/pyenv/bin/python -m pip install --quiet --disable-pip-version-check jsonschema duckdb pandas polars pyarrow
+    fi
+    export TRACKDYN_PYTHON="$PWD/target/pyenv/bin/python" TRACKDYN_REQUIRE_PYTHON=1
+fi
 cargo test --release --workspace
