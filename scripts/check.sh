@@ -11,10 +11,11 @@ cd "$(dirname "$0")/.."
 cargo fmt --all -- --check
 cargo clippy --release --workspace --all-targets -- -D warnings
 if [ "${TRACKDYN_SKIP_PYTHON:-0}" != 1 ]; then
-    if [ ! -x target/pyenv/bin/python ] || ! target/pyenv/bin/python -c "import jsonschema, duckdb, pandas, polars, pyarrow" 2>/dev/null; then
-        python3 -m venv target/pyenv
-        target/pyenv/bin/python -m pip install --quiet --disable-pip-version-check jsonschema duckdb pandas polars pyarrow
+    py=target/pyenv/bin/python
+    if ! "$py" -c "import jsonschema, duckdb, pandas, polars, pyarrow" 2>/dev/null; then
+        python3 -m venv target/pyenv &&
+            "$py" -m pip install --quiet --disable-pip-version-check jsonschema duckdb pandas polars pyarrow
     fi
-    export TRACKDYN_PYTHON="$PWD/target/pyenv/bin/python" TRACKDYN_REQUIRE_PYTHON=1
+    export TRACKDYN_PYTHON="$PWD/$py" TRACKDYN_REQUIRE_PYTHON=1
 fi
 cargo test --release --workspace

@@ -8,6 +8,8 @@
 //! interpreter `TRACKDYN_PYTHON` (default `python3`). Where it or the packages are missing they
 //! are skipped with the reason on stderr, unless `TRACKDYN_REQUIRE_PYTHON` is set, as
 //! scripts/check.sh does after installing them.
+// A skipped check says why on stderr.
+#![allow(clippy::print_stderr)]
 
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};

@@ -133,7 +133,7 @@ pub fn run(a: Args) -> anyhow::Result<ExitCode> {
         warn_varying(inp, &a);
     }
 
-    let (panels, first_series, dropped) = build_panels(&inputs, &a)?;
+    let Built { panels, first_series, dropped } = build_panels(&inputs, &a)?;
     let x_col = inputs[0].table.column(&a.x)?;
     let x_shown = a.units.show(&a.x, &x_col.unit);
     let estimates =
@@ -184,7 +184,14 @@ type LineKey = (usize, Option<String>);
 
 /// The panels (one per unit of the y columns), the index in the first panel of each line's
 /// first series, and the number of points left out.
-fn build_panels(inputs: &[Input], a: &Args) -> anyhow::Result<(Vec<Panel>, Vec<(LineKey, usize)>, usize)> {
+struct Built {
+    panels: Vec<Panel>,
+    first_series: Vec<(LineKey, usize)>,
+    dropped: usize,
+}
+
+/// The panels of the figure: see [`Built`].
+fn build_panels(inputs: &[Input], a: &Args) -> anyhow::Result<Built> {
     let first = &inputs[0].table;
     let x_unit = first.column(&a.x)?.unit.clone();
     let x_shown = a.units.show(&a.x, &x_unit);
@@ -225,7 +232,7 @@ fn build_panels(inputs: &[Input], a: &Args) -> anyhow::Result<(Vec<Panel>, Vec<(
             series,
         });
     }
-    Ok((panels, first_series, dropped))
+    Ok(Built { panels, first_series, dropped })
 }
 
 /// The legend label of a line: the input (with several), the group, the y column (with
