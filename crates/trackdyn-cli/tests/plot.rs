@@ -1,6 +1,7 @@
 //! End-to-end tests of `trackdyn plot` and `trackdyn plot-history`: the binary is run on small
-//! Parquet fixtures written here (the runs.parquet layout of DESIGN §3, and histories through
-//! `trackdyn_study::history::write_history`), and its images are decoded (PNG) or parsed (SVG).
+//! Parquet fixtures written here (the runs.parquet layout of docs/architecture.md, "Data
+//! flow", and histories through `trackdyn_study::history::write_history`), and its images are
+//! decoded (PNG) or parsed (SVG).
 //!
 //! Conventions of the figure module the checks rely on (`src/plot/figure.rs`): each series is
 //! one `<polyline>` of stroke width 2 holding all its points; nothing else is that wide; the
@@ -52,8 +53,8 @@ struct Row {
     ok: bool,
 }
 
-/// Write a runs.parquet as `trackdyn run` does (DESIGN §3): run_id, status, error, swept
-/// parameters by dotted path, results; `unit` in every field's metadata; optionally the study
+/// Write a runs.parquet as `trackdyn run` does (docs/architecture.md, "Data flow"): run_id,
+/// status, error, swept parameters by dotted path, results; `unit` in every field's metadata; optionally the study
 /// in the key-value metadata. Result values are a made-up smooth function of the inputs; a
 /// failed run has nulls for its results.
 fn write_runs(path: &Path, rows: &[Row], study: Option<&serde_json::Value>) {

@@ -204,7 +204,7 @@ fn runs_table_names_units_map_provenance_and_readme_snippets() {
 
     let table = out.join("runs.parquet");
     let meta = kv(&table);
-    assert_eq!(meta["trackdyn.format_version"], "2");
+    assert_eq!(meta["trackdyn.format"], "3");
     let units: serde_json::Value = serde_json::from_str(&meta["trackdyn.units"]).unwrap();
     assert_eq!(units["train.speed"], "m/s");
     assert_eq!(units["wheel_0.contact_force_max_n"], "N");

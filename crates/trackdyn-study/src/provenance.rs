@@ -1,14 +1,6 @@
-//! What every table says about where it comes from, in its Parquet key-value metadata: the
-//! table format version, the tool version and git commit, the command line and the host.
-
-/// Version of the table layout (column names and metadata). Version 2: one naming scheme for
-/// results and histories (`wheel_0.contact_force_max_n`, `wheel_0.contact_force_n`; wheels,
-/// bogies and vehicles counted from 0) and the `trackdyn.units` map. A table without the key
-/// is version 1. Resume and merge refuse tables of another version.
-pub const FORMAT_VERSION: u32 = 2;
-
-/// Key-value metadata key of [`FORMAT_VERSION`].
-pub const FORMAT_KEY: &str = "trackdyn.format_version";
+//! What every table says about where it comes from, in its Parquet key-value metadata, beside
+//! the format and tool version of [`crate::outdir`]: the git commit, the command line and the
+//! host; and the units map of its columns.
 
 /// Key-value metadata key of the units map: a JSON object from column name to unit, for
 /// readers that do not show Arrow field metadata (DuckDB's `parquet_kv_metadata`, polars).
@@ -37,13 +29,9 @@ fn shell_quote(s: &str) -> String {
     if !s.is_empty() && s.chars().all(plain) { s.to_string() } else { format!("'{}'", s.replace('\'', r"'\''")) }
 }
 
-/// The provenance entries: format version, tool version, commit (when known), command line,
-/// host (when known).
+/// The provenance entries: commit (when known), command line, host (when known).
 pub fn entries() -> Vec<(String, String)> {
-    let mut md = vec![
-        (FORMAT_KEY.to_string(), FORMAT_VERSION.to_string()),
-        ("trackdyn.version".to_string(), env!("CARGO_PKG_VERSION").to_string()),
-    ];
+    let mut md = Vec::new();
     if let Some(c) = commit() {
         md.push(("trackdyn.commit".to_string(), c.to_string()));
     }
@@ -75,10 +63,9 @@ mod tests {
     }
 
     #[test]
-    fn entries_carry_the_format_version_and_command_line() {
+    fn entries_carry_the_command_line() {
         let e = entries();
-        assert_eq!(e[0], (FORMAT_KEY.to_string(), "2".to_string()));
-        assert!(e.iter().any(|(k, v)| k == "trackdyn.command_line" && !v.is_empty()));
+        assert!(e.iter().any(|(k, v)| k == "trackdyn.command_line" && v.contains("trackdyn")), "{e:?}");
     }
 
     #[test]
