@@ -17,6 +17,7 @@ pub mod model_file;
 pub mod outdir;
 pub mod parquet_file;
 pub mod path;
+pub mod provenance;
 pub mod runner;
 pub mod shard;
 pub mod spec;

@@ -39,8 +39,11 @@ use crate::sweep::Study;
 pub const VERSION: &str = env!("CARGO_PKG_VERSION");
 
 /// The output format: 2 since part files carry their digest in their name and hold no copy
-/// of the study. Directories of another format are refused (by `run` and by `merge`).
-pub const FORMAT: u32 = 2;
+/// of the study; 3 since results and histories follow one naming scheme
+/// (`wheel_0.contact_force_max_n` and `wheel_0.contact_force_n`; wheels, bogies and vehicles
+/// counted from 0) and tables carry the `trackdyn.units` map. Directories of another format
+/// are refused (by `run` and by `merge`).
+pub const FORMAT: u32 = 3;
 
 /// Errors opening an output directory.
 #[derive(Debug, thiserror::Error)]
@@ -144,6 +147,7 @@ pub fn table_metadata(study: &Study, shard: Option<Shard>) -> Vec<(String, Strin
     md.push(("trackdyn.study_name".to_string(), study.spec.name.clone()));
     md.push(("trackdyn.study".to_string(), study.resolved_json()));
     md.push(("trackdyn.created".to_string(), chrono::Utc::now().to_rfc3339_opts(chrono::SecondsFormat::Secs, true)));
+    md.extend(crate::provenance::entries());
     md
 }
 

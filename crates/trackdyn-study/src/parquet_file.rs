@@ -112,6 +112,11 @@ pub fn write(path: &Path, batch: &RecordBatch, metadata: &[(String, String)]) ->
 /// The bytes of a Parquet file holding `batch` (Snappy), with `metadata` in both the Arrow
 /// schema metadata and the Parquet key-value metadata (`path` names the file in messages).
 pub fn encode(path: &Path, batch: &RecordBatch, metadata: &[(String, String)]) -> Result<Vec<u8>, TableError> {
+    // The units of every column as one JSON map, for readers that do not show field metadata.
+    let schema = batch.schema();
+    let units = schema.fields().iter().map(|f| (f.name().as_str(), f.metadata().get("unit").map(String::as_str)));
+    let mut metadata = metadata.to_vec();
+    metadata.push((crate::provenance::UNITS_KEY.to_string(), crate::provenance::units_json(units)));
     let md: HashMap<String, String> = metadata.iter().cloned().collect();
     let schema = Arc::new(batch.schema().as_ref().clone().with_metadata(md));
     let batch = batch.clone().with_schema(schema.clone()).map_err(|e| format_error(path, e))?;

@@ -50,7 +50,7 @@ pub struct BodyDof {
     pub kind: DofKind,
     /// Which body.
     pub role: BodyRole,
-    /// Name for output columns, e.g. `vehicle_0_body` or `vehicle_0_bogie_1_pitch`.
+    /// Name for output columns, e.g. `vehicle_0.sprung` (a car body or sprung mass) or `vehicle_0.bogie_1_pitch` (bogies counted from 0).
     pub name: String,
     /// The wheels whose mean position stands for the body's position along the track (for the
     /// evaluation window): all wheels of a car body, the two of a bogie.
@@ -367,7 +367,7 @@ fn add_vehicle(b: &mut Builder, ck: &mut Checker, vpath: &str, vi: usize, v: &Ve
                 vehicle: n,
                 kind: DofKind::Bounce,
                 role: BodyRole::Sprung,
-                name: format!("vehicle_{n}_sprung"),
+                name: format!("vehicle_{n}.sprung"),
                 mass: *sprung_mass,
                 load: load + sprung_mass * g,
             };
@@ -398,7 +398,7 @@ fn add_vehicle(b: &mut Builder, ck: &mut Checker, vpath: &str, vi: usize, v: &Ve
             bogie::check(ck, vpath, &bp);
             let n = b.next_vehicle();
             let centre = offset + 0.5 * wheelbase;
-            bogie::add(b, n, &bp, centre, g, format!("vehicle_{n}_bogie"), *load);
+            bogie::add(b, n, &bp, centre, g, format!("vehicle_{n}.bogie"), *load);
             b.close_vehicle("bogie", vi, *offset, w0, q0);
         }
         VehicleParams::Car(car) => {
