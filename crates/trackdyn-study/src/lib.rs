@@ -8,18 +8,22 @@
 //! Data flow: a study file ([`spec::StudySpec`]) is checked and expanded into a
 //! [`sweep::Study`] (runs with stable [`sweep::RunId`]s); [`runner::run_study`] executes the
 //! runs not yet recorded in the output directory ([`outdir::OutDir`]), checkpoints them as part
-//! files and writes `runs.parquet` ([`table`]); [`shard::merge`] combines shard directories.
+//! files and writes `runs.parquet` ([`table`]); [`shard::merge`] combines shard directories;
+//! [`refine::run_refined`] adds the refinement rounds of a study with a `refine` block.
 
 pub mod history;
+pub mod lhs;
 pub mod model_file;
 pub mod outdir;
 pub mod path;
+pub mod refine;
 pub mod runner;
 pub mod shard;
 pub mod spec;
 pub mod sweep;
 pub mod table;
 
+pub use refine::run_refined;
 pub use runner::{Progress, RunOptions, Summary, run_study};
 pub use shard::{Shard, merge};
 pub use spec::StudySpec;

@@ -5,9 +5,12 @@
 //!   (`{"start", "stop", "step"}`, inclusive), `linspace` or `logspace` (`{"start", "stop", "num"}`)
 //!   instead of `values`;
 //! - a grid: `{"grid": [node, node, ...]}`, every combination (the first node varies slowest);
-//! - a zip: `{"zip": [node, node, ...]}`, the nodes' values taken together, all of one length.
+//! - a zip: `{"zip": [node, node, ...]}`, the nodes' values taken together, all of one length;
+//! - a Latin hypercube: `{"lhs": {"parameters": [...], "num": n, "seed": s}}`, `n` seeded
+//!   samples of several parameters at once.
 //!
-//! Grids and zips nest. [`crate::sweep::Study::from_spec`] checks and expands it.
+//! Grids and zips nest. An optional `refine` block adds runs around the extrema of result
+//! columns after the sweep's runs (see [`crate::refine`]). [`crate::sweep::Study::from_spec`] checks and expands it.
 
 use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
@@ -39,6 +42,47 @@ pub struct StudySpec {
     /// `dt_s` and `wall_time_s` are always kept. Omit for every result column.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub outputs: Option<Vec<String>>,
+    /// After the sweep's runs, add runs around the local extrema of result columns along one
+    /// swept parameter until each is located within `tolerance`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub refine: Option<RefineSpec>,
+}
+
+/// Which local extrema `refine` locates.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, JsonSchema, Default)]
+#[serde(rename_all = "lowercase")]
+pub enum Extrema {
+    /// Local maxima.
+    #[default]
+    Max,
+    /// Local minima.
+    Min,
+    /// Both.
+    Both,
+}
+
+/// The `refine` block: adaptive runs around the extrema of result columns.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct RefineSpec {
+    /// The swept parameter to refine along (dotted path): a real-valued field swept by a
+    /// parameter node of its own (alone or in a grid, not in a zip or a Latin hypercube).
+    /// Refinement happens separately within every combination of the other swept parameters.
+    pub parameter: String,
+    /// Result columns whose local extrema are located (`impact_factor`, ...).
+    pub columns: Vec<String>,
+    /// Which extrema: `max` (default), `min` or `both`.
+    #[serde(default)]
+    pub extrema: Extrema,
+    /// Width of the final bracket, in the parameter's unit (> 0): refinement of an extremum
+    /// stops when the runs on either side of the best run are no more than `tolerance` apart.
+    pub tolerance: f64,
+    /// Most runs refinement adds to each combination of the other swept parameters (>= 1).
+    pub max_runs: u64,
+    /// Refine only the `top` most extreme local extrema (highest maxima, lowest minima) of
+    /// each column in each combination; omit for all of them.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub top: Option<u64>,
 }
 
 /// One node of a sweep: a parameter with its values, a grid or a zip (exactly one of them).
@@ -69,6 +113,38 @@ pub struct SweepSpec {
     /// The child nodes' runs taken together, one from each; all must have the same length.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub zip: Option<Vec<SweepSpec>>,
+    /// A Latin hypercube over several parameters: `num` runs, each parameter's range cut into
+    /// `num` equal strata and each stratum used once, placed by a seeded generator (the same
+    /// runs on any machine).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub lhs: Option<LhsSpec>,
+}
+
+/// A Latin-hypercube node.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct LhsSpec {
+    /// The parameters sampled together, each with its range.
+    pub parameters: Vec<LhsParameter>,
+    /// Number of runs (>= 1).
+    pub num: u64,
+    /// Seed of the generator: the same seed gives the same runs.
+    pub seed: u64,
+}
+
+/// One parameter of a Latin hypercube: values drawn from `start` to `stop`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct LhsParameter {
+    /// Dotted path of a real-valued model field.
+    pub parameter: String,
+    /// Lower end of the range, in the field's unit.
+    pub start: f64,
+    /// Upper end of the range (> `start`), in the field's unit.
+    pub stop: f64,
+    /// Sample the logarithm of the value uniformly (both ends > 0). Default false.
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub log: bool,
 }
 
 /// `start, start + step, ...` up to `stop` inclusive; a `stop` reached within 1e-9 steps counts.

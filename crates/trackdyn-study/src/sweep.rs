@@ -16,7 +16,7 @@ use trackdyn_solver::ModelParams;
 
 use crate::model_file::{self, ModelFileError};
 use crate::path;
-use crate::spec::{SpacedSpec, StudySpec, SweepSpec};
+use crate::spec::{LhsSpec, SpacedSpec, StudySpec, SweepSpec};
 
 /// Most runs one study may expand to.
 pub const MAX_RUNS: usize = 10_000_000;
@@ -96,6 +96,8 @@ pub struct Run {
     pub id: RunId,
     /// The canonical value of each swept parameter (same order as [`Study::parameters`]).
     pub values: Vec<Value>,
+    /// 0 for a run of the sweep; k for a run added by round k of `refine`.
+    pub round: u32,
 }
 
 /// A checked, expanded study.
@@ -109,14 +111,21 @@ pub struct Study {
     pub parameters: Vec<Parameter>,
     /// The runs, in expansion order.
     pub runs: Vec<Run>,
-    /// Hash of the resolved study (name, canonical base model, sweep, outputs).
+    /// Hash of the resolved study (name, canonical base model, sweep, outputs, refine).
     pub hash: u64,
+    /// The checked `refine` block, if any.
+    pub refine: Option<crate::refine::Refine>,
 }
 
 impl Study {
     /// Read a study file (JSON syntax errors with line and column; unknown keys with their
     /// path), resolve its model and expand it.
     pub fn load(file: &Path) -> Result<Study, StudyError> {
+        Study::load_with(file, &[])
+    }
+
+    /// [`Study::load`], with `PATH=VALUE` overrides of the base model (as `--set` gives them).
+    pub fn load_with(file: &Path, sets: &[String]) -> Result<Study, StudyError> {
         let v = model_file::read_json(file)?;
         let spec: StudySpec = serde_path_to_error::deserialize(&v).map_err(|e| {
             let p = e.path().to_string();
@@ -132,6 +141,8 @@ impl Study {
                 ));
             }
         };
+        let mut model = model;
+        model_file::apply_overrides(&mut model, sets)?;
         Study::from_spec(spec, &model)
     }
 
@@ -181,15 +192,21 @@ impl Study {
                 ));
             }
             let values = parameters.iter().map(|p| path::get(&c, &p.path).cloned().unwrap_or(Value::Null)).collect();
-            runs.push(Run { index, id, values });
+            runs.push(Run { index, id, values, round: 0 });
         }
+        let refine = match &spec.refine {
+            Some(r) => Some(crate::refine::Refine::check(r, &spec, &base, &parameters, &runs)?),
+            None => None,
+        };
         spec.schema = None;
         spec.model = base.clone();
-        let hash = hash_text(
-            &serde_json::json!({"name": spec.name, "model": base, "sweep": spec.sweep, "outputs": spec.outputs})
-                .to_string(),
-        );
-        Ok(Study { spec, base, parameters, runs, hash })
+        let mut hashed =
+            serde_json::json!({"name": spec.name, "model": base, "sweep": spec.sweep, "outputs": spec.outputs});
+        if let Some(r) = &spec.refine {
+            hashed["refine"] = serde_json::to_value(r).unwrap_or(Value::Null);
+        }
+        let hash = hash_text(&hashed.to_string());
+        Ok(Study { spec, base, parameters, runs, hash, refine })
     }
 
     /// The resolved model of a run, ready to validate.
@@ -230,6 +247,11 @@ impl Study {
     }
 }
 
+/// An invalid-study error at `path` (for the modules that check parts of a study).
+pub(crate) fn invalid_at(path: impl Into<String>, msg: impl Into<String>) -> StudyError {
+    invalid(path, msg)
+}
+
 fn describe_assignment(params: &[Parameter], asg: &[(usize, Value)]) -> String {
     if asg.is_empty() {
         return "base model".into();
@@ -241,6 +263,7 @@ enum Kind<'a> {
     Param(&'a str),
     Grid(&'a [SweepSpec]),
     Zip(&'a [SweepSpec]),
+    Lhs(&'a LhsSpec),
 }
 
 fn kind<'a>(n: &'a SweepSpec, loc: &str) -> Result<Kind<'a>, StudyError> {
@@ -254,6 +277,9 @@ fn kind<'a>(n: &'a SweepSpec, loc: &str) -> Result<Kind<'a>, StudyError> {
     if let Some(z) = &n.zip {
         k.push(Kind::Zip(z));
     }
+    if let Some(l) = &n.lhs {
+        k.push(Kind::Lhs(l));
+    }
     let has_values = n.values.is_some() || n.range.is_some() || n.linspace.is_some() || n.logspace.is_some();
     match k.len() {
         1 => {
@@ -261,7 +287,7 @@ fn kind<'a>(n: &'a SweepSpec, loc: &str) -> Result<Kind<'a>, StudyError> {
             if has_values && !matches!(k, Kind::Param(_)) {
                 return Err(invalid(
                     loc,
-                    "values, range, linspace and logspace belong with a parameter, not a grid or zip",
+                    "values, range, linspace and logspace belong with a parameter, not a grid, zip or lhs",
                 ));
             }
             match k {
@@ -271,8 +297,8 @@ fn kind<'a>(n: &'a SweepSpec, loc: &str) -> Result<Kind<'a>, StudyError> {
                 k => Ok(k),
             }
         }
-        0 => Err(invalid(loc, "a sweep node needs one of `parameter`, `grid`, `zip`")),
-        _ => Err(invalid(loc, "a sweep node takes exactly one of `parameter`, `grid`, `zip`")),
+        0 => Err(invalid(loc, "a sweep node needs one of `parameter`, `grid`, `zip`, `lhs`")),
+        _ => Err(invalid(loc, "a sweep node takes exactly one of `parameter`, `grid`, `zip`, `lhs`")),
     }
 }
 
@@ -280,6 +306,7 @@ fn kind<'a>(n: &'a SweepSpec, loc: &str) -> Result<Kind<'a>, StudyError> {
 fn count(n: &SweepSpec, loc: &str) -> Result<usize, StudyError> {
     Ok(match kind(n, loc)? {
         Kind::Param(_) => values_of(n, loc)?.len(),
+        Kind::Lhs(l) => crate::lhs::check(l, &format!("{loc}.lhs"))?,
         Kind::Grid(c) => {
             let mut total = 1usize;
             for (i, c) in c.iter().enumerate() {
@@ -322,6 +349,25 @@ fn expand(n: &SweepSpec, loc: &str, base: &Value, params: &mut Vec<Parameter>) -
             let pi = params.len() - 1;
             Ok(values_of(n, loc)?.into_iter().map(|v| vec![(pi, v)]).collect())
         }
+        Kind::Lhs(l) => {
+            let loc = format!("{loc}.lhs");
+            let first = params.len();
+            for (i, lp) in l.parameters.iter().enumerate() {
+                let p = &lp.parameter;
+                let mut scratch = base.clone();
+                path::set(&mut scratch, base, p, Value::Null)
+                    .map_err(|e| invalid(format!("{loc}.parameters[{i}].parameter"), e.to_string()))?;
+                if params.iter().any(|q| &q.path == p) {
+                    return Err(invalid(format!("{loc}.parameters[{i}].parameter"), format!("`{p}` is swept twice")));
+                }
+                params.push(Parameter { path: p.clone(), unit: None });
+            }
+            let samples = crate::lhs::sample(l);
+            Ok(samples
+                .into_iter()
+                .map(|row| row.into_iter().enumerate().map(|(k, x)| (first + k, num(clean(x)))).collect())
+                .collect())
+        }
         Kind::Grid(children) => {
             let mut acc: Vec<Assignment> = vec![Vec::new()];
             for (i, c) in children.iter().enumerate() {
@@ -362,14 +408,14 @@ fn expand(n: &SweepSpec, loc: &str, base: &Value, params: &mut Vec<Parameter>) -
 
 /// Round to 12 significant digits, so that generated values carry no floating-point drift
 /// (`0.1 * 3` gives 0.3, a logspace endpoint gives exactly 1e8).
-fn clean(x: f64) -> f64 {
+pub(crate) fn clean(x: f64) -> f64 {
     if x == 0.0 || !x.is_finite() {
         return x;
     }
     format!("{x:.11e}").parse().unwrap_or(x)
 }
 
-fn num(x: f64) -> Value {
+pub(crate) fn num(x: f64) -> Value {
     serde_json::Number::from_f64(x).map(Value::Number).unwrap_or(Value::Null)
 }
 
@@ -570,6 +616,7 @@ mod tests {
             model: Value::Null,
             sweep: Some(sweep),
             outputs: None,
+            refine: None,
         };
         Study::from_spec(spec, &model())
     }

@@ -454,6 +454,11 @@ pub fn write_runs(
     for k in 0..study.parameters.len() {
         cols.push(param_array(study, k, runs));
     }
+    if study.refine.is_some() {
+        let rounds: Vec<i64> = runs.iter().map(|&i| i64::from(study.runs[i].round)).collect();
+        let f = field(crate::refine::ROUND_COLUMN, DataType::Int64, false, "run", None);
+        cols.push((f, Arc::new(Int64Array::from(rounds))));
+    }
     let mut rc = result_columns(store, &rows);
     if let Some(outputs) = &study.spec.outputs {
         rc.retain(|&c| {
