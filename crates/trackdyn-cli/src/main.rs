@@ -28,7 +28,9 @@ A first session (SI units everywhere, `trackdyn COMMAND --help` for each):
   trackdyn simulate studies/seed-report/model.json --set train.speed=37 --history h.parquet
   trackdyn plot-history h.parquet -o h.png                  # deflection, forces, accelerations
   trackdyn run studies/seed-report/figures-6-7.json --out out/panels
-  trackdyn plot out/panels --y impact_factor -o fig6.png    # the report's Figure 6";
+  trackdyn plot out/panels --y impact_factor -o fig6.png    # the report's Figure 6
+  trackdyn summary out/panels                               # ok/failed, extremes, peaks
+  trackdyn export out/panels --csv -o panels.csv            # for spreadsheets";
 
 #[derive(Subcommand)]
 enum Command {
@@ -40,6 +42,8 @@ enum Command {
     Resonance(commands::resonance::Args),
     Plot(commands::plot::Args),
     PlotHistory(commands::plot_history::Args),
+    Summary(commands::summary::Args),
+    Export(commands::export::Args),
 }
 
 /// `trackdyn plan STUDY | head` closes stdout early: end quietly with the status of a Unix tool
@@ -69,6 +73,8 @@ fn main() -> std::process::ExitCode {
         Command::Resonance(a) => commands::resonance::run(a),
         Command::Plot(a) => commands::plot::run(a),
         Command::PlotHistory(a) => commands::plot_history::run(a),
+        Command::Summary(a) => commands::summary::run(a),
+        Command::Export(a) => commands::export::run(a),
     };
     match result {
         Ok(code) => code,

@@ -16,6 +16,9 @@ pub struct Args {
     /// Output directory of the merged study.
     #[arg(long, short, value_name = "DIR")]
     out: PathBuf,
+    /// Print a JSON summary on stdout: directories, runs, ok, failed, wall time, table.
+    #[arg(long)]
+    json: bool,
     /// No summary line.
     #[arg(long, short)]
     quiet: bool,
@@ -23,7 +26,15 @@ pub struct Args {
 
 /// Run the command.
 pub fn run(a: Args) -> anyhow::Result<ExitCode> {
+    let t0 = std::time::Instant::now();
     let s = trackdyn_study::merge(&a.dirs, &a.out)?;
+    if a.json {
+        let v = serde_json::json!({
+            "directories": a.dirs.len(), "runs": s.total, "ok": s.total - s.failed, "failed": s.failed,
+            "wall_time_s": t0.elapsed().as_secs_f64(), "table": s.table.display().to_string(),
+        });
+        println!("{}", serde_json::to_string_pretty(&v)?);
+    }
     if !a.quiet {
         eprintln!(
             "merged {} directories: {} runs, {} failed -> {}",

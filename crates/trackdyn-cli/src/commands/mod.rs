@@ -1,5 +1,6 @@
 //! One module per subcommand: its arguments and a `run` that returns the exit code.
 
+pub mod export;
 pub mod merge;
 pub mod plan;
 pub mod plot;
@@ -8,3 +9,4 @@ pub mod resonance;
 pub mod run;
 pub mod schema;
 pub mod simulate;
+pub mod summary;

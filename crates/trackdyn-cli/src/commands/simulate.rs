@@ -11,7 +11,8 @@ use trackdyn_study::model_file;
 ///
 /// FILE is a model file, or a study file whose base model is used. Keys of the output are the
 /// column names of `runs.parquet` (units in the suffix: `_m`, `_n`, `_m_s2`, `_s`), plus
-/// `wheels` (per-wheel results), `vehicles` (per-vehicle results) and `wall_time_s`.
+/// `wheels` (per-wheel results), `vehicles` (per-vehicle results) and `wall_time_s`; first
+/// come `run_id` (the id a study gives this model) and `parameters` (the --set overrides).
 #[derive(clap::Args)]
 pub struct Args {
     /// Model or study file (JSON).
@@ -28,10 +29,22 @@ pub struct Args {
 /// Run the command.
 pub fn run(a: Args) -> anyhow::Result<ExitCode> {
     let model = model_file::load_model(&a.file, &a.sets)?;
+    let mut given = model_file::model_value(&a.file)?;
+    model_file::apply_overrides(&mut given, &a.sets)?;
+    let run_id = trackdyn_study::sweep::run_id_of(&given)?;
+    let mut parameters = serde_json::Map::new();
+    for s in &a.sets {
+        if let Some((p, v)) = s.split_once('=') {
+            let v = serde_json::from_str(v).unwrap_or_else(|_| serde_json::Value::String(v.to_string()));
+            parameters.insert(p.trim().to_string(), v);
+        }
+    }
     let t0 = std::time::Instant::now();
     let out = simulate::run(&model, a.history.is_some()).context("simulation failed")?;
     let wall = t0.elapsed().as_secs_f64();
     let mut obj = serde_json::Map::new();
+    obj.insert("run_id".into(), run_id.to_string().into());
+    obj.insert("parameters".into(), serde_json::Value::Object(parameters));
     for c in out.results.columns() {
         let v = match c.value {
             Value::F64(x) => {
