@@ -248,7 +248,7 @@ fn show(v: &Value) -> String {
     match v {
         Value::Object(m) if m.is_empty() => "all runs".to_string(),
         Value::Object(m) => m.iter().map(|(k, v)| format!("{k} = {}", show(v))).collect::<Vec<_>>().join(", "),
-        Value::Null => "-".to_string(),
+        Value::Null => "null".to_string(),
         Value::Number(n) => n.as_f64().map_or_else(|| n.to_string(), format_number),
         v => v.to_string(),
     }
