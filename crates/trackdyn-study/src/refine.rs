@@ -278,11 +278,11 @@ fn new_run(study: &Study, mut values: Vec<Value>, round: u32) -> Option<Run> {
     for (p, val) in study.parameters.iter().zip(&values) {
         path::set(&mut v, &study.base, &p.path, val.clone()).ok()?;
     }
-    let (_, c) = canonical_model(&v).ok()?;
+    let (params, c) = canonical_model(&v).ok()?;
     for (p, val) in study.parameters.iter().zip(values.iter_mut()) {
         *val = path::get(&c, &p.path).cloned().unwrap_or(Value::Null);
     }
-    Some(Run { index: study.runs.len(), id: RunId(hash_text(&c.to_string())), values, round })
+    Some(Run { index: study.runs.len(), id: RunId(hash_text(&c.to_string())), values, params, round })
 }
 
 /// Run a study and then, if it has a `refine` block and no shard is asked for, its refinement
@@ -295,7 +295,7 @@ pub fn run_refined(
 ) -> Result<Summary, RunError> {
     let t0 = Instant::now();
     let mut s = run_study(study, dir, opts, progress)?;
-    if study.refine.is_none() || opts.shard.is_some() {
+    if study.refine.is_none() || opts.shard.is_some() || s.interrupted {
         return Ok(s);
     }
     let mut current = study.clone();
@@ -311,8 +311,14 @@ pub fn run_refined(
             r.index = current.runs.len();
             current.runs.push(r);
         }
+        let set_aside = std::mem::take(&mut s.set_aside);
         s = run_study(&current, dir, opts, progress)?;
+        s.set_aside.splice(0..0, set_aside);
         ran += s.ran;
+        if s.interrupted {
+            // A stop request ends the rounds like the batch: rerun to resume.
+            break;
+        }
     }
     s.ran = ran;
     s.skipped = s.total - ran.min(s.total);
