@@ -31,7 +31,9 @@ A first session (SI units everywhere, `trackdyn COMMAND --help` for each):
   trackdyn simulate studies/seed-report/model.json --set train.speed=37 --history h.parquet
   trackdyn plot-history h.parquet -o h.png                  # deflection, forces, accelerations
   trackdyn run studies/seed-report/figures-6-7.json --out out/panels
-  trackdyn plot out/panels --y impact_factor -o fig6.png    # the report's Figure 6";
+  trackdyn plot out/panels --y impact_factor -o fig6.png    # the report's Figure 6
+  trackdyn summary out/panels                               # ok/failed, extremes, peaks
+  trackdyn export out/panels --csv -o panels.csv            # for spreadsheets";
 
 #[derive(Subcommand)]
 enum Command {
@@ -44,6 +46,8 @@ enum Command {
     Plot(commands::plot::Args),
     PlotHistory(commands::plot_history::Args),
     Completions(commands::completions::Args),
+    Summary(commands::summary::Args),
+    Export(commands::export::Args),
 }
 
 /// `--version`: the package version and, when built from a git checkout, the commit.
@@ -87,6 +91,8 @@ fn main() -> std::process::ExitCode {
         Command::Plot(a) => commands::plot::run(a),
         Command::PlotHistory(a) => commands::plot_history::run(a),
         Command::Completions(a) => commands::completions::run(a, &mut command()),
+        Command::Summary(a) => commands::summary::run(a),
+        Command::Export(a) => commands::export::run(a),
     };
     match result {
         Ok(code) => code,

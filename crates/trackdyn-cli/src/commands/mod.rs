@@ -1,6 +1,7 @@
 //! One module per subcommand: its arguments and a `run` that returns the exit code.
 
 pub mod completions;
+pub mod export;
 pub mod merge;
 pub mod plan;
 pub mod plot;
@@ -9,3 +10,4 @@ pub mod resonance;
 pub mod run;
 pub mod schema;
 pub mod simulate;
+pub mod summary;

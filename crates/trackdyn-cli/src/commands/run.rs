@@ -4,7 +4,8 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::time::Duration;
 
-use trackdyn_study::{RunOptions, Shard, Study, run_study};
+use serde_json::json;
+use trackdyn_study::{RunOptions, Shard, Study, run_refined};
 
 use crate::progress::Reporter;
 
@@ -12,8 +13,9 @@ use crate::progress::Reporter;
 ///
 /// Completed runs are checkpointed in DIR/parts; running the same command again resumes:
 /// runs already done are skipped, failed ones retried only with --retry-failed, and values
-/// added to the sweep run alone. Exit code 0 when every run succeeded, 1 when some failed
-/// (see the `error` column), 2 on an error.
+/// added to the sweep run alone. A study with a `refine` block then adds its refinement
+/// rounds (not with --shard: run the merged directory again to refine it). Exit code 0 when
+/// every run succeeded, 1 when some failed (see the `error` column), 2 on an error.
 ///
 /// Ctrl-C (SIGINT) or SIGTERM stops the batch: no new run starts, the finished runs are
 /// checkpointed at once and each run still in flight as it finishes; the command then says how
@@ -41,6 +43,13 @@ pub struct Args {
     /// Longest time [s] completed runs wait before they are checkpointed.
     #[arg(long, value_name = "SECONDS", default_value_t = 5.0, allow_negative_numbers = true)]
     checkpoint_interval: f64,
+    /// Override a parameter of the base model by dotted path, e.g. `--set
+    /// track.pads.damping=2e4`. Repeatable.
+    #[arg(long = "set", value_name = "PATH=VALUE")]
+    sets: Vec<String>,
+    /// Print a JSON summary on stdout: study, runs, ok, failed, skipped, ran, wall time, table.
+    #[arg(long)]
+    json: bool,
     /// No progress output.
     #[arg(long, short)]
     quiet: bool,
@@ -88,7 +97,7 @@ fn interrupted(a: &Args, out: &Path, done: usize, total: usize, signal: i32) -> 
 
 /// Run the command.
 pub fn run(a: Args) -> anyhow::Result<ExitCode> {
-    let study = Study::load(&a.study)?;
+    let study = Study::load_with(&a.study, &a.sets)?;
     let out = match &a.out {
         Some(o) => o.clone(),
         None => default_out(&study.spec.name)?,
@@ -110,12 +119,20 @@ pub fn run(a: Args) -> anyhow::Result<ExitCode> {
         None => study.spec.name.clone(),
     };
     let mut reporter = Reporter::new(&label, a.quiet);
-    let s = run_study(&study, &out, &opts, &mut reporter)?;
+    let s = run_refined(&study, &out, &opts, &mut reporter)?;
     for p in &s.set_aside {
         eprintln!("warning: {} failed its checksum: set aside, its runs were run again", p.display());
     }
     if s.interrupted {
         return Ok(interrupted(&a, &out, s.skipped + s.ran, s.total, stop.signal()));
+    }
+    if a.json {
+        let v = json!({
+            "study": study.spec.name, "shard": a.shard.map(|s| s.to_string()),
+            "runs": s.total, "ok": s.ok, "failed": s.failed, "skipped": s.skipped, "ran": s.ran,
+            "wall_time_s": s.elapsed_s, "table": s.table.display().to_string(),
+        });
+        println!("{}", serde_json::to_string_pretty(&v)?);
     }
     if !a.quiet {
         eprintln!(
