@@ -29,7 +29,7 @@ use std::process::ExitCode;
 use arrow_array::{Array, LargeStringArray, RecordBatch, StringArray, UInt64Array};
 use parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder;
 
-/// The column that identifies a run in `runs.parquet` (DESIGN.md §3).
+/// The column that identifies a run in `runs.parquet`.
 const RUN_ID: &str = "run_id";
 /// Columns never compared: they measure the machine, not the model.
 const ALWAYS_IGNORED: &[&str] = &["wall_time_s"];
@@ -37,7 +37,7 @@ const ALWAYS_IGNORED: &[&str] = &["wall_time_s"];
 const MAX_REPORTED: usize = 20;
 
 /// A whole table read into memory (the tables this compares are small: one row per run).
-struct Table {
+pub(crate) struct Table {
     path: String,
     batches: Vec<RecordBatch>,
     /// run id → (batch index, row index).
@@ -60,7 +60,7 @@ fn run_id_at(array: &dyn Array, row: usize) -> Option<String> {
     }
 }
 
-fn read(path: &str) -> Result<Table, String> {
+pub(crate) fn read(path: &str) -> Result<Table, String> {
     let file = File::open(path).map_err(|e| format!("{path}: {e}"))?;
     let reader = ParquetRecordBatchReaderBuilder::try_new(file)
         .and_then(|b| b.build())
@@ -82,7 +82,7 @@ fn read(path: &str) -> Result<Table, String> {
     Ok(Table { path: path.to_owned(), batches, rows, order })
 }
 
-fn compare(a: &Table, b: &Table, ignored: &[String]) -> Vec<String> {
+pub(crate) fn compare(a: &Table, b: &Table, ignored: &[String]) -> Vec<String> {
     let mut diffs = Vec::new();
     let (Some(first_a), Some(first_b)) = (a.batches.first(), b.batches.first()) else {
         if a.rows.len() != b.rows.len() {

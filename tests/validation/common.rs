@@ -69,3 +69,68 @@ pub fn eigenvalues_diag_mass(k: &[f64], m: &[f64]) -> Vec<f64> {
     ev.sort_by(f64::total_cmp);
     ev
 }
+
+/// ∫ₐᵇ f by 8-point Gauss–Legendre on `panels` equal panels.
+pub fn gauss(a: f64, b: f64, panels: usize, f: impl Fn(f64) -> f64) -> f64 {
+    let g = [
+        (0.183_434_642_495_649_8, 0.362_683_783_378_362),
+        (0.525_532_409_916_329, 0.313_706_645_877_887_3),
+        (0.796_666_477_413_626_7, 0.222_381_034_453_374_5),
+        (0.960_289_856_497_536_3, 0.101_228_536_290_376_3),
+    ];
+    let h = (b - a) / panels as f64;
+    let mut sum = 0.0;
+    for p in 0..panels {
+        let mid = a + (p as f64 + 0.5) * h;
+        for &(x, w) in &g {
+            sum += w * 0.5 * h * (f(mid - 0.5 * h * x) + f(mid + 0.5 * h * x));
+        }
+    }
+    sum
+}
+
+/// The infinite two-layer track under a static point load P at x = 0: a rail EI_r on a
+/// smeared pad layer k_p [N/m²] on a slab EI_s on a Winkler foundation k_f [N/m²]:
+/// EI_r w_r'''' + k_p (w_r − w_s) = P δ(x), EI_s w_s'''' + k_p (w_s − w_r) + k_f w_s = 0.
+/// By Fourier transform, with a = EI_r ξ⁴ + k_p, b = EI_s ξ⁴ + k_p + k_f, D = ab − k_p²:
+/// W_r = P b/D, W_s = P k_p/D, and w(x) = (1/π) ∫₀^∞ W(ξ) cos ξx dξ.
+/// Returns (w_r(x), w_s(x)) [m]. The integral runs to ξ = 60/ℓ (ℓ the shorter of the two
+/// characteristic lengths) on panels of 0.02/ℓ, with the tail of W_r ≈ P/(EI_r ξ⁴) added in
+/// closed form at x = 0 (elsewhere it oscillates and is below 1e-6 of the peak): accurate to
+/// ~1e-7 relative, far below the tolerances it is used with.
+#[derive(Debug, Clone, Copy)]
+pub struct TwoLayer {
+    /// Rail EI [N·m²].
+    pub ei_r: f64,
+    /// Smeared pad stiffness [N/m²].
+    pub k_p: f64,
+    /// Slab EI [N·m²].
+    pub ei_s: f64,
+    /// Foundation stiffness [N/m²].
+    pub k_f: f64,
+}
+
+impl TwoLayer {
+    pub fn deflection(&self, p: f64, x: f64) -> (f64, f64) {
+        let TwoLayer { ei_r, k_p, ei_s, k_f } = *self;
+        let lr = (k_p / (4.0 * ei_r)).powf(0.25);
+        let ls = (k_f / (4.0 * ei_s)).powf(0.25);
+        let xi_max = 60.0 * lr.max(ls);
+        let panels = 3000;
+        let d = |xi: f64| {
+            let x4 = xi.powi(4);
+            let (a, b) = (ei_r * x4 + k_p, ei_s * x4 + k_p + k_f);
+            (a, b, a * b - k_p * k_p)
+        };
+        let wr = gauss(0.0, xi_max, panels, |xi| {
+            let (_, b, dd) = d(xi);
+            p * b / dd * (xi * x).cos()
+        });
+        let ws = gauss(0.0, xi_max, panels, |xi| {
+            let (_, _, dd) = d(xi);
+            p * k_p / dd * (xi * x).cos()
+        });
+        let tail = if x == 0.0 { p / (3.0 * ei_r * xi_max.powi(3)) } else { 0.0 };
+        ((wr + tail) / std::f64::consts::PI, ws / std::f64::consts::PI)
+    }
+}

@@ -4,6 +4,13 @@
 //! equations at every step, so they must agree to round-off.
 
 mod common;
+
+/// Agreement of deflections and forces, relative to the column's largest magnitude (see
+/// `assert_paths_agree`).
+const TOL: f64 = 1e-9;
+/// Agreement of body accelerations, relative to max(scale, 1 m/s²).
+const ACCEL_TOL: f64 = 1e-6;
+
 use serde_json::{Value, json};
 use std::path::PathBuf;
 use trackdyn_solver::simulate::{SolvePath, run_with};
@@ -36,6 +43,7 @@ fn report_model(overrides: &[(&str, Value)], steps: usize) -> Model {
 /// appears at ~1e-8–1e-7 of their scale, and as an absolute floor of ≈ a₀·|x|·ε·√steps ≈ 2e-7
 /// m/s² at dt = 7.5e-5 s (a body standing on the rigid rail ahead of the mesh has only that
 /// noise): they are held to 1e-6 of max(scale, 1 m/s²).
+#[allow(clippy::print_stderr)] // the measured differences, shown with --nocapture
 fn assert_paths_agree(m: &Model, what: &str) {
     let fast = run_with(m, true, SolvePath::Fast).unwrap().history.unwrap();
     let refr = run_with(m, true, SolvePath::Reference).unwrap().history.unwrap();
@@ -47,7 +55,8 @@ fn assert_paths_agree(m: &Model, what: &str) {
             scale = scale.max(1.0); // the absolute round-off floor below, in m/s² or rad/s²
         }
         let worst = a.iter().zip(b).map(|(x, y)| (x - y).abs()).fold(0.0, f64::max) / scale;
-        let tol = if accel { 1e-6 } else { 1e-9 };
+        let tol = if accel { ACCEL_TOL } else { TOL };
+        eprintln!("{what}: {name} differs by {worst:.2e} of its scale");
         assert!(worst < tol, "{what}: {name} differs by {worst:e} of its scale");
     }
 }

@@ -1,9 +1,9 @@
 //! The report's own numbers (seed report §5): the loaded-track resonance estimate of eq. 5–7
 //! (after Dong & Dukkipati 1994) and the static wheel deflection of the report track against the
-//! two-layer Winkler estimate w = Pλ/(2k_f) + Pλ_s/(2K_CA).
+//! infinite two-layer track (rail on smeared pads on the slab on the mortar).
 
 mod common;
-use common::rel;
+use common::{TwoLayer, rel};
 use std::path::PathBuf;
 use trackdyn_solver::{Model, ModelParams};
 
@@ -28,31 +28,39 @@ fn resonance_speeds_match_the_report() {
     assert!((r.harmonic_speed(1) - r.speed(1)).abs() < 1e-12);
 }
 
-/// Static wheel deflection on the continuous slab against the two-layer estimate. The estimate
-/// treats the rail on smeared pads and the slab on the mortar as two independent Hetényi beams,
-/// each carrying the full wheel load: it neglects the spreading of the load by the rail onto a
-/// length of slab (which lowers the slab's share) and the discreteness of the pads (which raises
-/// the rail's share a little). Both are small for this track: the slab term is ~3% of the total,
-/// and the discrete-pad correction of the rail term is ~1% (hetenyi_static.rs), so the FE value
-/// must agree within 3%.
+/// Static wheel deflection on the continuous slab against the infinite two-layer track with the
+/// pads smeared (k_p = K_spr/L_spr), solved by Fourier transform (common.rs). The slab term is
+/// only ~2% of the rail deflection here, so the total alone would not show a wrong slab: the
+/// slab deflection under the wheel and the rail's share w_r − w_s are checked separately. The
+/// slab spreads the pad forces over 1/λ_s ≈ 2.3 m, about four bays, so the pads' discreteness
+/// barely reaches it (measured 0.1–0.2%, held to 0.5%); the rail's share carries the full
+/// discreteness error of a rail on discrete pads with the wheel mid-bay (0.9%,
+/// hetenyi_static.rs), held to 1.5%. Dropping the slab (w_s = 0) or doubling its stiffness
+/// fails the first check by tens of percent.
 #[test]
-fn static_wheel_deflection_matches_two_layer_estimate() {
+fn static_wheel_deflection_matches_two_layer_solution() {
     let m = study_model("model-continuous-slab.json");
     let p = m.train.static_loads[0];
     let tr = &m.track;
     let (kp, _, sp) = tr.pad_props.unwrap();
-    let k_f = kp / sp;
-    let lambda = (k_f / (4.0 * tr.rail.ei)).powf(0.25);
     let slab = tr.slab.as_ref().unwrap();
     let (k_ca, _) = tr.foundation.unwrap();
-    let lambda_s = (k_ca / (4.0 * slab.ei)).powf(0.25);
-    let estimate = p * lambda / (2.0 * k_f) + p * lambda_s / (2.0 * k_ca);
+    let two = TwoLayer { ei_r: tr.rail.ei, k_p: kp / sp, ei_s: slab.ei, k_f: k_ca };
+    let (er, es) = two.deflection(p, 0.0);
 
-    // The wheel at midspan, which is midway between two pads.
+    // The wheel at midspan, which is midway between two pads and on a station.
     let x = 0.5 * tr.length;
     let u = tr.static_response(&[(x, p)]).unwrap();
     let w = tr.rail_deflection(&u, x);
-    assert!(rel(w, estimate) < 0.03, "FE {w:.4e} m, estimate {estimate:.4e} m, {:.2}%", 100.0 * rel(w, estimate));
+    let i = tr.stations.iter().position(|&s| (s - x).abs() < 1e-9).expect("a station at midspan");
+    let ws = u[tr.slab_dofs[i].0[0]];
+    assert!(rel(ws, es) < 0.005, "slab: FE {ws:.4e} m, two-layer {es:.4e} m, {:.2}%", 100.0 * rel(ws, es));
+    let (share, ref_share) = (w - ws, er - es);
+    assert!(
+        rel(share, ref_share) < 0.015,
+        "rail share: FE {share:.4e} m, two-layer {ref_share:.4e} m, {:.2}%",
+        100.0 * rel(share, ref_share)
+    );
 }
 
 /// The impact factor's R_s comes from the static influence line at the probe under the moving

@@ -1,5 +1,6 @@
-//! The automatic time-step rule (DESIGN §1: dt = min(h/(V·n_e), 1/(n_p·f_max)), n_e = 4 steps per
-//! element, n_p = 80 steps per period of the highest frequency of interest) keeps the peaks of
+//! The automatic time-step rule (`solver.time_step` in the model schema:
+//! dt = min(h/(V·n_e), 1/(n_p·f_max)), n_e = 4 steps per element, n_p = 80 steps per period of
+//! the highest frequency of interest) keeps the peaks of
 //! the report's example within 1% of a run at dt/4, at the first and second resonance estimates
 //! and at a high speed where the pad-passing frequency V/L_spr sets f_max.
 
@@ -22,12 +23,13 @@ fn run(speed: f64, refine: f64) -> Results {
 
 /// The peaks that the study tables report: the dynamic rail deflection R_d and the contact-force
 /// maximum and minimum in the evaluation window, within 1%: the accuracy the performance
-/// targets are stated at (DESIGN §5: "settings converged to 1% in the peaks"). The sprung-mass
-/// acceleration (~0.1 m/s², riding comfort) is carried by the 60–200 Hz pad-passing ripple that
+/// targets are stated at (docs/performance.md: settings converged to 1% in the peaks). The
+/// sprung-mass acceleration (~0.1 m/s², riding comfort) is carried by the 60–200 Hz pad-passing ripple that
 /// the suspension damper transmits and converges slowest: measured 0.85%, 1.3% and 0.8% off at
 /// 37, 74 and 120 m/s against dt/4 (3.2%, 3.3% and 1.2% with 40 steps per period), so it is held
-/// to 2%. The impact factor I = R_d/R_s − 1 is a small difference (~0.04) and is checked in
-/// absolute terms: 1% of R_d moves I by 0.01, so |ΔI| < 0.01.
+/// to 2%. The impact factor I = R_d/R_s − 1 needs no check of its own: R_s comes from the
+/// static influence line, which does not depend on the time step (checked: equal to the bit),
+/// so ΔI = ΔR_d/R_s is bounded by the R_d check above.
 #[test]
 #[allow(clippy::print_stderr)] // the measured differences, shown with --nocapture
 fn automatic_time_step_converged_to_one_percent() {
@@ -43,8 +45,11 @@ fn automatic_time_step_converged_to_one_percent() {
             eprintln!("V = {speed} m/s: {name} {x:.6e} vs {r:.6e} at dt/4: {:.3}%", 100.0 * rel(x, r));
             assert!(rel(x, r) < tol, "V = {speed} m/s: {name} {x:.6e} vs {r:.6e} at dt/4");
         }
-        let di = (a.impact_factor - b.impact_factor).abs();
         eprintln!("V = {speed} m/s: impact factor {:.5} vs {:.5}", a.impact_factor, b.impact_factor);
-        assert!(di < 0.01, "V = {speed} m/s: impact factor {} vs {}", a.impact_factor, b.impact_factor);
+        assert_eq!(
+            a.rail_deflection_static_m.to_bits(),
+            b.rail_deflection_static_m.to_bits(),
+            "V = {speed} m/s: R_s must not depend on the time step"
+        );
     }
 }

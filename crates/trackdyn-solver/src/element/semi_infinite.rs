@@ -169,4 +169,96 @@ mod tests {
             assert!(m[0][0] > 0.0 && m[0][0] * m[1][1] - m[0][1] * m[1][0] > 0.0);
         }
     }
+
+    /// ∫₀^∞ f(s) ds for the decaying integrands of the element, by 8-point Gauss–Legendre on
+    /// panels of length 0.05/λ out to 60/λ, where e^{−2λs} < 1e-52: the neglected tail is far
+    /// below round-off, and each panel's integrand (a product of two e^{−λs}·trig terms) is
+    /// resolved to ~1e-16 by the degree-15 rule.
+    fn quadrature(lambda: f64, f: impl Fn(f64) -> f64) -> f64 {
+        let g = [
+            (0.183_434_642_495_649_8, 0.362_683_783_378_362),
+            (0.525_532_409_916_329, 0.313_706_645_877_887_3),
+            (0.796_666_477_413_626_7, 0.222_381_034_453_374_5),
+            (0.960_289_856_497_536_3, 0.101_228_536_290_376_3),
+        ];
+        let h = 0.05 / lambda;
+        let mut sum = 0.0;
+        for p in 0..1200 {
+            let mid = (p as f64 + 0.5) * h;
+            for &(x, w) in &g {
+                sum += w * 0.5 * h * (f(mid - 0.5 * h * x) + f(mid + 0.5 * h * x));
+            }
+        }
+        sum
+    }
+
+    /// K = ∫ (EI N″ᵀN″ + k NᵀN) ds, M = m ∫ NᵀN ds and C = c ∫ NᵀN ds over the decaying shape
+    /// functions, on both sides: checks the closed forms of the module doc, the second
+    /// derivatives N″ the convective terms use, and the sign of the off-diagonal terms. The
+    /// quadrature is accurate to ~1e-15 relative (above), so 1e-12 is round-off with margin.
+    #[test]
+    fn matrices_match_quadrature_of_the_shape_functions() {
+        for side in [Side::Negative, Side::Positive] {
+            let e = SemiInfinite { ei: 1.26e7, k: 1.9617e8, m: 60.0, c: 3.0e4, side };
+            let l = e.lambda();
+            let (k, m, c) = (e.stiffness(), e.mass(), e.damping());
+            for i in 0..2 {
+                for j in 0..2 {
+                    let nn = quadrature(l, |s| {
+                        let (n, _, _) = e.shape(s);
+                        n[i] * n[j]
+                    });
+                    let bend = quadrature(l, |s| {
+                        let (_, _, ddn) = e.shape(s);
+                        ddn[i] * ddn[j]
+                    });
+                    let kq = e.ei * bend + e.k * nn;
+                    // Scale of each matrix: the geometric mean of the diagonal, so that the
+                    // off-diagonal entries are held to the same absolute accuracy.
+                    let ks = (k[0][0] * k[1][1]).sqrt();
+                    let ms = (m[0][0] * m[1][1]).sqrt();
+                    let cs = (c[0][0] * c[1][1]).sqrt();
+                    assert!((kq - k[i][j]).abs() < 1e-12 * ks, "{side:?} K{i}{j}: {kq:e} vs {:e}", k[i][j]);
+                    assert!(
+                        (e.m * nn - m[i][j]).abs() < 1e-12 * ms,
+                        "{side:?} M{i}{j}: {:e} vs {:e}",
+                        e.m * nn,
+                        m[i][j]
+                    );
+                    assert!(
+                        (e.c * nn - c[i][j]).abs() < 1e-12 * cs,
+                        "{side:?} C{i}{j}: {:e} vs {:e}",
+                        e.c * nn,
+                        c[i][j]
+                    );
+                }
+            }
+        }
+    }
+
+    /// N″ is the derivative of N′ (central differences, step 1e-5 m: truncation ~λ⁴h² ≈ 1e-10
+    /// of the scale λ² of N″, round-off ~ε/h ≈ 1e-11; 1e-7 of the scale leaves margin), on both
+    /// sides and at several distances.
+    #[test]
+    fn second_derivatives_match_finite_differences() {
+        for side in [Side::Negative, Side::Positive] {
+            let e = element(side);
+            let l = e.lambda();
+            let sx = match side {
+                Side::Positive => 1.0,
+                Side::Negative => -1.0,
+            };
+            let dx = 1e-5;
+            for d in [0.05, 0.3, 1.1] {
+                let (_, dp, _) = e.shape(d + dx);
+                let (_, dm, _) = e.shape(d - dx);
+                let (_, _, ddn) = e.shape(d);
+                for i in 0..2 {
+                    let fd = sx * (dp[i] - dm[i]) / (2.0 * dx);
+                    let scale = if i == 0 { l * l } else { l };
+                    assert!((fd - ddn[i]).abs() < 1e-7 * scale, "{side:?} N{i}'' at {d}: {fd:e} vs {:e}", ddn[i]);
+                }
+            }
+        }
+    }
 }
