@@ -10,7 +10,7 @@
 # BUDGET_MINUTES (default 240) bounds the whole run: when it is spent the run stops and the
 # mutants tested so far are summarised. FILE_GLOBs narrow the scope (default: all of it).
 # MUTANTS_JOBS (default 1) mutants are built and tested at once, each in its own copy of the
-# tree. Results: mutants.out/ (outcomes.json, caught.txt, missed.txt, timeout.txt,
+# tree. Results: target/mutants.out/ (outcomes.json, caught.txt, missed.txt, timeout.txt,
 # unviable.txt) and a summary line printed at the end.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -38,28 +38,37 @@ for g in "${scope[@]}"; do
 done
 
 # The tests that guard the scope, in release mode (the validation runs take seconds there,
-# minutes in debug): the solver's and the study crate's unit tests, and the validation and
-# end-to-end targets that read the results, the observers and the tables. The CLI's tests
-# add nothing for these files and would relink the binary for every mutant.
-test_args=(
-    --release
-    -p trackdyn-solver -p trackdyn-study -p trackdyn-tests
-)
+# minutes in debug): all tests of the solver, study and tests crates. The CLI's tests add
+# nothing for these files and would relink the binary for every mutant. MUTANTS_TESTS (a
+# space-separated list of test targets of the tests crate) narrows each mutant's run to the
+# crates' unit tests and those targets, for a quicker partial run.
+test_args=()
+if [ -n "${MUTANTS_TESTS:-}" ]; then
+    test_args+=(--lib)
+    for t in $MUTANTS_TESTS; do
+        test_args+=(--test "$t")
+    done
+fi
 
-# Per mutant: a build can take minutes on a loaded machine; a test run that takes ten times
-# the baseline's is a hang (e.g. a loop bound mutated), counted as caught by timeout.
+# Each mutant is built and tested in a copy of the tree that starts from this tree's target/
+# (incremental builds). A test run that takes ten times the baseline's is a hang (e.g. a loop
+# bound mutated), counted as caught by timeout; a build may take many minutes on a loaded
+# machine.
 status=0
 timeout --signal=INT "$((budget_min * 60))" \
     cargo mutants "${files[@]}" \
-    --test-workspace=false \
+    --profile release \
+    --copy-target true \
+    --test-workspace false \
     --test-package trackdyn-solver,trackdyn-study,trackdyn-tests \
     --jobs "${MUTANTS_JOBS:-1}" \
     --timeout-multiplier 10 \
     --build-timeout 1800 \
     --no-shuffle \
+    --output target \
     -- "${test_args[@]}" || status=$?
 
-out=mutants.out
+out=target/mutants.out
 if [ -f "$out/outcomes.json" ]; then
     caught=$(grep -c . "$out/caught.txt" 2>/dev/null || true)
     missed=$(grep -c . "$out/missed.txt" 2>/dev/null || true)

@@ -7,7 +7,7 @@ mod common;
 
 /// Agreement of deflections and forces, relative to the column's largest magnitude (see
 /// `assert_paths_agree`).
-const TOL: f64 = 1e-9;
+const TOL: f64 = 1e-8;
 /// Agreement of body accelerations, relative to max(scale, 1 m/s²).
 const ACCEL_TOL: f64 = 1e-6;
 
@@ -31,18 +31,21 @@ fn report_model(overrides: &[(&str, Value)], steps: usize) -> Model {
     m
 }
 
-/// Every history column (probe deflection, contact forces, body accelerations) agrees to 1e-9
+/// Every history column (probe deflection, contact forces, body accelerations) agrees to 1e-8
 /// of the column's largest magnitude. The two paths differ only in the order of floating-point
 /// operations (a banded LDLᵀ with truncated Green's columns at 1e-17 vs a pivoted sparse LU of
 /// the coupled matrix); with cond(K̂) ≈ 1e6 at these time steps, and the Newmark recursion
-/// carrying errors forward without growth (it is unconditionally stable), the differences
-/// measured are ~1e-12; 1e-9 leaves room for other matrices and platforms while still failing
-/// on any modelling difference (a dropped convective term moves the contact force by 1e-3).
+/// carrying errors forward without growth (it is unconditionally stable), the differences are
+/// round-off. Measured over the tests below: up to 4.4e-10, in the probe deflection (in these
+/// 400-step runs the wheel is still far from the probe, so the probe's largest deflection is
+/// small against the round-off of the whole displacement vector); contact forces up to 3e-10.
+/// 1e-8 leaves a margin of 20 for other matrices and platforms while still failing on any
+/// modelling difference (a dropped convective term moves the contact force by 1e-3).
 /// Body accelerations are recovered as ẍ = a₀x − h_a, which cancels about eight digits here
 /// (a₀·x ≈ 1e7 m/s² for a suspension deflection of 0.085 m, ẍ ≈ 0.1 m/s²): the round-off of x
-/// appears at ~1e-8–1e-7 of their scale, and as an absolute floor of ≈ a₀·|x|·ε·√steps ≈ 2e-7
-/// m/s² at dt = 7.5e-5 s (a body standing on the rigid rail ahead of the mesh has only that
-/// noise): they are held to 1e-6 of max(scale, 1 m/s²).
+/// appears at ~1e-8–1e-7 of their scale (measured up to 6e-8), and as an absolute floor of
+/// ≈ a₀·|x|·ε·√steps ≈ 2e-7 m/s² at dt = 7.5e-5 s (a body standing on the rigid rail ahead of
+/// the mesh has only that noise): they are held to 1e-6 of max(scale, 1 m/s²).
 #[allow(clippy::print_stderr)] // the measured differences, shown with --nocapture
 fn assert_paths_agree(m: &Model, what: &str) {
     let fast = run_with(m, true, SolvePath::Fast).unwrap().history.unwrap();

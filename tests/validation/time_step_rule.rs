@@ -1,8 +1,8 @@
 //! The automatic time-step rule (`solver.time_step` in the model schema:
 //! dt = min(h/(V·n_e), 1/(n_p·f_max)), n_e = 4 steps per element, n_p = 80 steps per period of
-//! the highest frequency of interest) keeps the peaks of
-//! the report's example within 1% of a run at dt/4, at the first and second resonance estimates
-//! and at a high speed where the pad-passing frequency V/L_spr sets f_max.
+//! the highest frequency of interest) keeps the peaks of the report's example within 1% of a
+//! run at dt/4, at the first and second resonance estimates and at a high speed where the
+//! pad-passing frequency V/L_spr sets f_max.
 
 mod common;
 use common::rel;
