@@ -72,8 +72,8 @@ fn every_shipped_model_and_study_runs_a_short_stretch() {
         let s = Study::load(f).unwrap_or_else(|e| panic!("{name}: {e}"));
         let last = s.runs.len() - 1;
         for i in [0, last] {
-            let p = s.model_of(&s.runs[i]).unwrap_or_else(|e| panic!("{name}, run {i}: {e}"));
-            short_run(&format!("{name}, run {i} ({})", s.describe(&s.runs[i])), &p);
+            let p = s.model_of(&s.runs[i]);
+            short_run(&format!("{name}, run {i} ({})", s.describe(&s.runs[i])), p);
         }
         studies += 1;
     }

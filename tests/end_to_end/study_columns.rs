@@ -23,11 +23,16 @@ enum Cell {
     B(bool),
 }
 
+/// How a column's value is read from the solver's result type `R`.
+type Field<R, V> = fn(&R) -> V;
+/// A column: name, unit, field.
+type Expected<R, V> = (&'static str, &'static str, Field<R, V>);
+
 /// The result columns the study table must carry, each with its unit and the `Results` field
 /// it comes from: the one place to update when a column is renamed. Written out by hand from
 /// the field documentation of `Results` (units in brackets there), so a wrong unit or a value
 /// put into the wrong column in the production code is caught.
-fn expected_columns() -> Vec<(&'static str, &'static str, fn(&Results) -> Cell)> {
+fn expected_columns() -> Vec<Expected<Results, Cell>> {
     use Cell::{B, F, I};
     vec![
         ("impact_factor", "1", |r| F(r.impact_factor)),
@@ -55,23 +60,27 @@ fn expected_columns() -> Vec<(&'static str, &'static str, fn(&Results) -> Cell)>
         ("dt_s", "s", |r| F(r.dt_s)),
         ("spectral_radius", "1", |r| F(r.spectral_radius)),
         ("dof", "1", |r| I(r.dof)),
+        ("rail_deflection_under_wheel_max_m", "m", |r| F(r.wheel_maxima.rail_deflection_under_wheel_max_m)),
+        ("rail_deflection_under_wheel_max_whole_m", "m", |r| F(r.wheel_maxima.rail_deflection_under_wheel_max_whole_m)),
     ]
 }
 
 /// Per-wheel columns `wheel_{j}.NAME`, with unit and field.
-fn expected_wheel_columns() -> Vec<(&'static str, &'static str, fn(&trackdyn_solver::WheelResult) -> f64)> {
+fn expected_wheel_columns() -> Vec<Expected<trackdyn_solver::WheelResult, f64>> {
     vec![
         ("contact_force_max_n", "N", |w| w.contact_force_max_n),
         ("contact_force_min_n", "N", |w| w.contact_force_min_n),
         ("contact_force_static_n", "N", |w| w.contact_force_static_n),
         ("contact_force_increase", "1", |w| w.contact_force_increase),
         ("contact_force_max_whole_n", "N", |w| w.contact_force_max_whole_n),
+        ("rail_deflection_under_wheel_max_m", "m", |w| w.maxima.rail_deflection_under_wheel_max_m),
+        ("rail_deflection_under_wheel_max_whole_m", "m", |w| w.maxima.rail_deflection_under_wheel_max_whole_m),
     ]
 }
 
 /// Per-vehicle columns `vehicle_{i}.NAME` for this test's train (vehicle 0 a sprung mass,
 /// vehicle 1 a bogie), with unit and field.
-fn expected_vehicle_columns() -> Vec<(usize, &'static str, &'static str, fn(&trackdyn_solver::VehicleResult) -> f64)> {
+fn expected_vehicle_columns() -> Vec<(usize, &'static str, &'static str, Field<trackdyn_solver::VehicleResult, f64>)> {
     vec![
         (0, "sprung_acceleration_max_m_s2", "m/s^2", |v| v.sprung_acceleration_max_m_s2),
         (0, "sprung_acceleration_max_whole_m_s2", "m/s^2", |v| v.sprung_acceleration_max_whole_m_s2),
@@ -191,7 +200,7 @@ fn every_result_column_of_a_study_row_equals_the_solver_result() {
             assert!(cell(&t, name, row).is_some(), "{name} is null in row {row}");
         }
     }
-    assert_eq!(checked, 2 * (25 + 15 + 3));
+    assert_eq!(checked, 2 * (27 + 3 * 7 + 3));
     // No result column the list does not know: a new or renamed column must be added above.
     let known: Vec<String> = expected_columns()
         .iter()
@@ -201,7 +210,7 @@ fn every_result_column_of_a_study_row_equals_the_solver_result() {
         .collect();
     for f in schema.fields() {
         let role = f.metadata().get("trackdyn.role").map(String::as_str);
-        if role == Some("result") {
+        if role != Some("run") && role != Some("parameter") {
             assert!(known.iter().any(|k| k == f.name()), "result column {} is not in the expected list", f.name());
         }
     }
