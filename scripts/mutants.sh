@@ -54,11 +54,17 @@ fi
 # (incremental builds). A test run that takes ten times the baseline's is a hang (e.g. a loop
 # bound mutated), counted as caught by timeout; a build may take many minutes on a loaded
 # machine.
+# MUTANTS_IN_PLACE=1 mutates this tree itself instead (no copy, no rebuild of the
+# dependencies in a fresh target; the tree must be committed and left alone while it runs).
+where=(--copy-target true)
+if [ "${MUTANTS_IN_PLACE:-0}" = 1 ]; then
+    where=(--in-place)
+fi
 status=0
 timeout --signal=INT "$((budget_min * 60))" \
     cargo mutants "${files[@]}" \
     --profile release \
-    --copy-target true \
+    "${where[@]}" \
     --test-workspace false \
     --test-package trackdyn-solver,trackdyn-study,trackdyn-tests \
     --jobs "${MUTANTS_JOBS:-1}" \
