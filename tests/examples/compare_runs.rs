@@ -39,7 +39,7 @@ const ALWAYS_IGNORED: &[&str] = &["wall_time_s"];
 const MAX_REPORTED: usize = 20;
 
 /// A whole table read into memory (the tables this compares are small: one row per run).
-struct Table {
+pub(crate) struct Table {
     path: String,
     batches: Vec<RecordBatch>,
     /// run id → (batch index, row index).
@@ -60,7 +60,7 @@ fn run_id_at(array: &dyn Array, row: usize) -> Option<String> {
     }
 }
 
-fn read(path: &str) -> Result<Table, String> {
+pub(crate) fn read(path: &str) -> Result<Table, String> {
     let batches = trackdyn_study::parquet_file::read(Path::new(path)).map_err(|e| e.to_string())?.batches;
     let mut rows = BTreeMap::new();
     let mut order = Vec::new();
@@ -86,7 +86,7 @@ fn is_ignored(name: &str, ignored: &[String]) -> bool {
     })
 }
 
-fn compare(a: &Table, b: &Table, ignored: &[String]) -> Vec<String> {
+pub(crate) fn compare(a: &Table, b: &Table, ignored: &[String]) -> Vec<String> {
     let mut diffs = Vec::new();
     let (Some(first_a), Some(first_b)) = (a.batches.first(), b.batches.first()) else {
         if a.rows.len() != b.rows.len() {

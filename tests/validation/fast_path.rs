@@ -4,6 +4,13 @@
 //! equations at every step, so they must agree to round-off.
 
 mod common;
+
+/// Agreement of deflections and forces, relative to the column's largest magnitude (see
+/// `assert_paths_agree`).
+const TOL: f64 = 1e-8;
+/// Agreement of body accelerations, relative to max(scale, 1 m/s²).
+const ACCEL_TOL: f64 = 1e-6;
+
 use serde_json::{Value, json};
 use std::path::PathBuf;
 use trackdyn_solver::simulate::{SolvePath, run_with};
@@ -22,18 +29,22 @@ fn report_model(overrides: &[(&str, Value)], steps: usize) -> Model {
     ModelParams::from_json_value(&v).unwrap().validate().unwrap().with_steps_at_most(steps)
 }
 
-/// Every history column (probe deflection, contact forces, body accelerations) agrees to 1e-9
+/// Every history column (probe deflection, contact forces, body accelerations) agrees to 1e-8
 /// of the column's largest magnitude. The two paths differ only in the order of floating-point
 /// operations (a banded LDLᵀ with truncated Green's columns at 1e-17 vs a pivoted sparse LU of
 /// the coupled matrix); with cond(K̂) ≈ 1e6 at these time steps, and the Newmark recursion
-/// carrying errors forward without growth (it is unconditionally stable), the differences
-/// measured are ~1e-12; 1e-9 leaves room for other matrices and platforms while still failing
-/// on any modelling difference (a dropped convective term moves the contact force by 1e-3).
+/// carrying errors forward without growth (it is unconditionally stable), the differences are
+/// round-off. Measured over the tests below: up to 4.4e-10, in the probe deflection (in these
+/// 400-step runs the wheel is still far from the probe, so the probe's largest deflection is
+/// small against the round-off of the whole displacement vector); contact forces up to 3e-10.
+/// 1e-8 leaves a margin of 20 for other matrices and platforms while still failing on any
+/// modelling difference (a dropped convective term moves the contact force by 1e-3).
 /// Body accelerations are recovered as ẍ = a₀x − h_a, which cancels about eight digits here
 /// (a₀·x ≈ 1e7 m/s² for a suspension deflection of 0.085 m, ẍ ≈ 0.1 m/s²): the round-off of x
-/// appears at ~1e-8–1e-7 of their scale, and as an absolute floor of ≈ a₀·|x|·ε·√steps ≈ 2e-7
-/// m/s² at dt = 7.5e-5 s (a body standing on the rigid rail ahead of the mesh has only that
-/// noise): they are held to 1e-6 of max(scale, 1 m/s²).
+/// appears at ~1e-8–1e-7 of their scale (measured up to 6e-8), and as an absolute floor of
+/// ≈ a₀·|x|·ε·√steps ≈ 2e-7 m/s² at dt = 7.5e-5 s (a body standing on the rigid rail ahead of
+/// the mesh has only that noise): they are held to 1e-6 of max(scale, 1 m/s²).
+#[allow(clippy::print_stderr)] // the measured differences, shown with --nocapture
 fn assert_paths_agree(m: &Model, what: &str) {
     let fast = run_with(m, true, SolvePath::Fast).unwrap().history.unwrap();
     let refr = run_with(m, true, SolvePath::Reference).unwrap().history.unwrap();
@@ -45,7 +56,8 @@ fn assert_paths_agree(m: &Model, what: &str) {
             scale = scale.max(1.0); // the absolute round-off floor below, in m/s² or rad/s²
         }
         let worst = a.iter().zip(b).map(|(x, y)| (x - y).abs()).fold(0.0, f64::max) / scale;
-        let tol = if accel { 1e-6 } else { 1e-9 };
+        let tol = if accel { ACCEL_TOL } else { TOL };
+        eprintln!("{what}: {name} differs by {worst:.2e} of its scale");
         assert!(worst < tol, "{what}: {name} differs by {worst:e} of its scale");
     }
 }

@@ -146,6 +146,14 @@ impl Track {
     pub fn stations(&self) -> &[f64] {
         &self.stations
     }
+    /// Rail (w, θ) DOFs of each station.
+    pub fn rail_dofs(&self) -> &[[usize; 2]] {
+        &self.rail_dofs
+    }
+    /// Slab nodes of each station (empty without a slab): two nodes differ only at a joint.
+    pub fn slab_dofs(&self) -> &[SlabNodes] {
+        &self.slab_dofs
+    }
     /// The pads.
     pub fn pads(&self) -> &[Pad] {
         &self.pads

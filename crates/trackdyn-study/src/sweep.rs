@@ -549,57 +549,6 @@ fn check_outputs(outputs: &[String]) -> Result<(), StudyError> {
     Ok(())
 }
 
-/// The unit of a model field, from the `[unit]` in its documentation in the model's JSON
-/// Schema: `train.speed` → `m/s`. `[-]` gives `1`; `[N/m per m = N/m²]` gives `N/m²`.
-pub fn unit_of(schema: &Value, dotted: &str) -> Option<String> {
-    fn resolve<'a>(defs: Option<&'a Value>, mut s: &'a Value) -> &'a Value {
-        for _ in 0..8 {
-            match s.get("$ref").and_then(Value::as_str).and_then(|r| r.strip_prefix("#/$defs/")) {
-                Some(name) => match defs.and_then(|d| d.get(name)) {
-                    Some(t) => s = t,
-                    None => break,
-                },
-                None => break,
-            }
-        }
-        s
-    }
-    /// The child schema under `key` (an object property) or, with `key` None, an array's items.
-    fn child(defs: Option<&Value>, s: &Value, key: Option<&str>) -> Option<Value> {
-        let s = resolve(defs, s);
-        let direct = match key {
-            Some(k) => s.get("properties").and_then(|p| p.get(k)),
-            None => s.get("items"),
-        };
-        if let Some(c) = direct {
-            return Some(c.clone());
-        }
-        for comb in ["oneOf", "anyOf", "allOf"] {
-            for v in s.get(comb).and_then(Value::as_array).into_iter().flatten() {
-                if let Some(c) = child(defs, v, key) {
-                    return Some(c);
-                }
-            }
-        }
-        None
-    }
-    let defs = schema.get("$defs");
-    let mut cur = schema.clone();
-    let mut desc = None;
-    for seg in path::segments(dotted)? {
-        cur = match seg {
-            path::Seg::Key(k) => child(defs, &cur, Some(&k))?,
-            path::Seg::Index(_) => child(defs, &cur, None)?,
-        };
-        desc = cur.get("description").and_then(Value::as_str).map(str::to_string);
-    }
-    let d = desc?;
-    let inner = &d[d.find('[')? + 1..];
-    let inner = &inner[..inner.find(']')?];
-    let unit = inner.rsplit(" = ").next().unwrap_or(inner).trim();
-    Some(if unit == "-" { "1".to_string() } else { unit.to_string() })
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -687,15 +636,6 @@ mod tests {
         assert!(e.contains("same model"), "{e}");
         let e = study(SweepSpec { grid: Some(vec![]), ..Default::default() }).unwrap_err().to_string();
         assert!(e.contains("empty"), "{e}");
-    }
-
-    #[test]
-    fn units_come_from_the_field_docs() {
-        let schema = serde_json::to_value(schemars::schema_for!(ModelParams)).unwrap();
-        assert_eq!(unit_of(&schema, "train.speed").as_deref(), Some("m/s"));
-        assert_eq!(unit_of(&schema, "track.pads.stiffness").as_deref(), Some("N/m"));
-        assert_eq!(unit_of(&schema, "track.slab.panel_length").as_deref(), Some("m"));
-        assert_eq!(unit_of(&schema, "train.vehicles[0].load").as_deref(), Some("N"));
     }
 
     #[test]
