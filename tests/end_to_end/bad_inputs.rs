@@ -114,8 +114,10 @@ fn signal(pid: u32, sig: &str) {
     assert!(ok, "kill -{sig}");
 }
 
-/// Runs of the interrupted batch: some 0.1 s each, so that the signal comes mid-batch.
-const RUNS: usize = 40;
+/// Runs of the interrupted batch: 10–100 ms each depending on the machine's load, so that the
+/// signal at 0.7 s comes mid-batch on a quiet machine too (40 runs were all done by 1.5 s there,
+/// and the batch then ended with 0 before the signal came).
+const RUNS: usize = 200;
 
 /// Start a batch, signal it after `after`, and return how it ended.
 fn interrupted_run(sig: &str, after: Duration) -> (Ran, tempfile::TempDir, String) {
@@ -145,7 +147,7 @@ fn interrupted_run(sig: &str, after: Duration) -> (Ran, tempfile::TempDir, Strin
 #[test]
 fn ctrl_c_and_sigterm_keep_the_finished_runs_and_say_how_to_resume() {
     for (sig, code) in [("INT", 130), ("TERM", 143)] {
-        let (r, tmp, study) = interrupted_run(sig, Duration::from_millis(1500));
+        let (r, tmp, study) = interrupted_run(sig, Duration::from_millis(700));
         assert_eq!(r.code, code, "SIG{sig}: {}", r.stderr);
         assert!(r.stderr.contains("resume with `trackdyn run"), "{}", r.stderr);
         // "interrupted: N of RUNS runs are checkpointed": those N are skipped by the resume.

@@ -6,9 +6,9 @@
 
 mod common;
 use common::{TwoLayer, model, rel};
-use trackdyn_solver::mesh::SlabNodes;
 use serde_json::{Value, json};
 use std::collections::BTreeMap;
+use trackdyn_solver::mesh::SlabNodes;
 
 const EI_R: f64 = 1.26e7; // report rail [N·m²]
 const KP: f64 = 1.177e8; // report pad [N/m]
