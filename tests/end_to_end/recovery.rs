@@ -244,7 +244,10 @@ fn a_directory_of_the_previous_format_is_refused_by_run_and_merge() {
     m.as_object_mut().unwrap().remove("format");
     std::fs::write(&p, m.to_string()).unwrap();
     let e = run_study(&s, d.path(), &opts(), &mut Silent).unwrap_err().to_string();
-    assert!(e.contains("output format 1") && e.contains("reads format 2"), "{e}");
+    assert!(
+        e.contains("output format 1") && e.contains(&format!("reads format {}", trackdyn_study::outdir::FORMAT)),
+        "{e}"
+    );
     let e = merge(&[d.path().to_path_buf()], &d.path().join("m")).unwrap_err().to_string();
     assert!(e.contains("output format 1"), "{e}");
 }

@@ -22,7 +22,7 @@ fn json_files(dir: &Path, out: &mut Vec<PathBuf>) {
         let p = e.unwrap().path();
         if p.is_dir() {
             json_files(&p, out);
-        } else if p.extension().is_some_and(|x| x == "json") && !p.ends_with("study.schema.json") {
+        } else if p.extension().is_some_and(|x| x == "json") && !p.to_string_lossy().ends_with(".schema.json") {
             out.push(p);
         }
     }

@@ -144,7 +144,7 @@ fn moving_mass_with_and_without_convective_terms_matches_modal_solution() {
         let dt = m.solver().dt();
         let out = simulate::run(&m, true).unwrap();
         let h = out.history.unwrap();
-        let (w, f) = (column(&h, "rail_deflection_probe_m"), column(&h, "contact_force_wheel_0_n"));
+        let (w, f) = (column(&h, "rail_deflection_m"), column(&h, "wheel_0.contact_force_n"));
         let (rw, rf) = reference(v, convective, dt, w.len() - 1);
         // The last step takes the mass to (or just past) the far support, where the solver's
         // rail ends and the force jumps; compare the passage before it.
