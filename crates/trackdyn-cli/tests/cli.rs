@@ -6,9 +6,10 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
-use arrow_array::RecordBatch;
-use parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder;
 use serde_json::json;
+
+mod common;
+use common::{assert_same_table, read, short_model};
 
 fn bin() -> Command {
     Command::new(env!("CARGO_BIN_EXE_trackdyn"))
@@ -18,37 +19,12 @@ fn bin() -> Command {
 fn write_study(dir: &Path, name: &str, n: usize) -> PathBuf {
     let study = json!({
         "name": name,
-        "model": {
-            "track": {"length": 6.0,
-                      "rail": {"bending_stiffness": 1.26e7, "mass_per_length": 60.0},
-                      "pads": {"stiffness": 1.177e8, "spacing": 0.6}},
-            "train": {"speed": 40.0, "vehicles": [
-                {"type": "sprung_mass", "load": 99939.375, "sprung_mass": 1520.0, "stiffness": 1.18e6,
-                 "damping": 3.92e4, "wheel_mass": 1780.0}]}
-        },
+        "model": short_model(),
         "sweep": {"parameter": "train.speed", "linspace": {"start": 20.0, "stop": 20.0 + 0.25 * (n as f64 - 1.0), "num": n}}
     });
     let p = dir.join(format!("{name}.json"));
     std::fs::write(&p, serde_json::to_string_pretty(&study).unwrap()).unwrap();
     p
-}
-
-fn read(path: &Path) -> RecordBatch {
-    let f = std::fs::File::open(path).expect("open table");
-    let r = ParquetRecordBatchReaderBuilder::try_new(f).expect("parquet").build().expect("reader");
-    let b: Vec<RecordBatch> = r.map(|b| b.expect("batch")).collect();
-    assert_eq!(b.len(), 1, "the test tables are small enough to come back as one batch");
-    b[0].clone()
-}
-
-fn assert_same_table(a: &RecordBatch, b: &RecordBatch) {
-    assert_eq!(a.schema().fields(), b.schema().fields(), "schemas differ");
-    assert_eq!(a.num_rows(), b.num_rows());
-    for (i, f) in a.schema().fields().iter().enumerate() {
-        if f.name() != "wall_time_s" {
-            assert_eq!(a.column(i).to_data(), b.column(i).to_data(), "column {} differs", f.name());
-        }
-    }
 }
 
 fn parts(dir: &Path) -> usize {

@@ -15,29 +15,20 @@ use arrow_array::types::{Float64Type, Int64Type};
 use arrow_array::{Array, ArrayRef, Float64Array, RecordBatch, StringArray};
 use arrow_schema::{DataType, Field, Schema};
 use parquet::arrow::ArrowWriter;
-use parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder;
 use serde_json::{Value, json};
+
+mod common;
+use common::{assert_same_table, read, short_model};
 
 fn bin() -> Command {
     Command::new(env!("CARGO_BIN_EXE_trackdyn"))
-}
-
-fn model() -> Value {
-    json!({
-        "track": {"length": 6.0,
-                  "rail": {"bending_stiffness": 1.26e7, "mass_per_length": 60.0},
-                  "pads": {"stiffness": 1.177e8, "spacing": 0.6}},
-        "train": {"speed": 40.0, "vehicles": [
-            {"type": "sprung_mass", "load": 99939.375, "sprung_mass": 1520.0, "stiffness": 1.18e6,
-             "damping": 3.92e4, "wheel_mass": 1780.0}]}
-    })
 }
 
 /// Speeds 10..100 m/s in steps of 5 (19 runs), maxima and minima of the impact factor refined
 /// to 0.05 m/s, at most 30 added runs.
 fn refined_study(dir: &Path) -> PathBuf {
     let s = json!({
-        "name": "refined", "model": model(),
+        "name": "refined", "model": short_model(),
         "sweep": {"parameter": "train.speed", "range": {"start": 10, "stop": 100, "step": 5}},
         "refine": {"parameter": "train.speed", "columns": ["impact_factor"], "extrema": "both",
                    "tolerance": 0.05, "max_runs": 30}
@@ -57,24 +48,6 @@ fn run(args: &[&str]) -> Output {
 
 fn s(p: &Path) -> &str {
     p.to_str().unwrap()
-}
-
-fn read(path: &Path) -> RecordBatch {
-    let f = std::fs::File::open(path).expect("open table");
-    let r = ParquetRecordBatchReaderBuilder::try_new(f).expect("parquet").build().expect("reader");
-    let b: Vec<RecordBatch> = r.map(|b| b.expect("batch")).collect();
-    assert_eq!(b.len(), 1, "the test tables are small enough to come back as one batch");
-    b[0].clone()
-}
-
-fn assert_same_table(a: &RecordBatch, b: &RecordBatch) {
-    assert_eq!(a.schema().fields(), b.schema().fields(), "schemas differ");
-    assert_eq!(a.num_rows(), b.num_rows());
-    for (i, f) in a.schema().fields().iter().enumerate() {
-        if f.name() != "wall_time_s" {
-            assert_eq!(a.column(i).to_data(), b.column(i).to_data(), "column {} differs", f.name());
-        }
-    }
 }
 
 fn col<'a>(t: &'a RecordBatch, name: &str) -> &'a ArrayRef {
@@ -163,7 +136,7 @@ fn bad_refine_blocks_are_refused_by_plan_and_run() {
 /// Speeds 30, 40, 50 × pad stiffness 1e8, -1 (invalid), 2e8: 9 runs, 3 failed.
 fn run_with_failures(dir: &Path) -> PathBuf {
     let st = json!({
-        "name": "failing", "model": model(),
+        "name": "failing", "model": short_model(),
         "sweep": {"grid": [{"parameter": "train.speed", "values": [30.0, 40.0, 50.0]},
                            {"parameter": "track.pads.stiffness", "values": [1.0e8, -1.0, 2.0e8]}]}
     });
@@ -359,7 +332,7 @@ fn export_csv_reads_back_to_the_table() {
 #[test]
 fn run_set_merge_json_and_simulate_echo() {
     let d = tempfile::tempdir().unwrap();
-    let st = json!({"name": "set", "model": model(),
+    let st = json!({"name": "set", "model": short_model(),
                     "sweep": {"parameter": "train.speed", "values": [20.0, 25.0]}});
     let p = write(d.path(), "set.json", &st);
     let out = d.path().join("set");
@@ -397,7 +370,7 @@ fn run_set_merge_json_and_simulate_echo() {
 fn latin_hypercube_is_seeded_and_stratified() {
     let d = tempfile::tempdir().unwrap();
     let lhs = |seed: u64| {
-        let st = json!({"name": "lhs", "model": model(), "sweep": {"lhs": {"num": 8, "seed": seed, "parameters": [
+        let st = json!({"name": "lhs", "model": short_model(), "sweep": {"lhs": {"num": 8, "seed": seed, "parameters": [
             {"parameter": "train.speed", "start": 20.0, "stop": 60.0},
             {"parameter": "track.pads.stiffness", "start": 5e7, "stop": 5e8, "log": true}]}}});
         let p = write(d.path(), "lhs.json", &st);

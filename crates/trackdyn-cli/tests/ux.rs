@@ -20,6 +20,9 @@ use arrow_array::types::Float64Type;
 use parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder;
 use serde_json::json;
 
+mod common;
+use common::short_model;
+
 fn bin() -> Command {
     Command::new(env!("CARGO_BIN_EXE_trackdyn"))
 }
@@ -37,19 +40,6 @@ fn scratch(name: &str) -> PathBuf {
 
 fn text(o: &Output) -> (String, String) {
     (String::from_utf8_lossy(&o.stdout).into_owned(), String::from_utf8_lossy(&o.stderr).into_owned())
-}
-
-/// The short model of the end-to-end tests (6 m of track, one sprung mass): runs in well under
-/// a second.
-fn short_model() -> serde_json::Value {
-    json!({
-        "track": {"length": 6.0,
-                  "rail": {"bending_stiffness": 1.26e7, "mass_per_length": 60.0},
-                  "pads": {"stiffness": 1.177e8, "spacing": 0.6}},
-        "train": {"speed": 40.0, "vehicles": [
-            {"type": "sprung_mass", "load": 99939.375, "sprung_mass": 1520.0, "stiffness": 1.18e6,
-             "damping": 3.92e4, "wheel_mass": 1780.0}]}
-    })
 }
 
 /// The Python interpreter with `modules`, or `None` (with the reason printed) to skip.
