@@ -174,7 +174,7 @@ run_mutants() {
 # the last three is every test of the three crates but `bad_inputs` (bad input and signals to
 # batches: minutes a run, and nothing there checks a number).
 full_tests="hardening wheel_deflection bad_inputs_solver car_suspension_limits compare_runs_tool observer_results
-fast_path fryba_moving_force hetenyi_static hht many_wheels moving_force_superposition
+step_conformance fryba_moving_force hetenyi_static hht many_wheels moving_force_superposition
 moving_mass_convective newmark parser_fuzz recovery resonance_report shipped_studies slab_track
 study_columns study_runner time_step_rule vehicle_rigid_track winkler_moving_load
 yang_yau_sprung_mass irregularity contact_dip contact_limits contact_convergence"
@@ -182,12 +182,12 @@ full_tests="$(echo $full_tests)" # one line: a group is one line
 all3=trackdyn-solver,trackdyn-study,trackdyn-tests
 element_wider="trackdyn-solver,trackdyn-tests|hetenyi_static slab_track fryba_moving_force winkler_moving_load"
 groups() {
-    local el=crates/trackdyn-solver/src/element
+    local el=crates/trackdyn-solver/src/model/element
     case "$1" in
     elements) echo "$el/*.rs|trackdyn-solver|-|$element_wider" ;;
     beam | shape | semi_infinite) echo "$el/$1.rs|trackdyn-solver|-|$element_wider" ;;
-    observe) echo "crates/trackdyn-solver/src/observe.rs|trackdyn-solver,trackdyn-tests|observer_results slab_track yang_yau_sprung_mass vehicle_rigid_track moving_mass_convective resonance_report many_wheels car_suspension_limits study_columns hetenyi_static fryba_moving_force newmark moving_force_superposition|$all3|$full_tests" ;;
-    results) echo "crates/trackdyn-solver/src/results.rs|$all3|study_columns slab_track|$all3|$full_tests" ;;
+    observe) echo "crates/trackdyn-solver/src/run/envelope.rs|trackdyn-solver,trackdyn-tests|observer_results slab_track yang_yau_sprung_mass vehicle_rigid_track moving_mass_convective resonance_report many_wheels car_suspension_limits study_columns hetenyi_static fryba_moving_force newmark moving_force_superposition|$all3|$full_tests" ;;
+    results) echo "crates/trackdyn-solver/src/run/results.rs|$all3|study_columns slab_track|$all3|$full_tests" ;;
     table) echo "crates/trackdyn-study/src/table.rs|trackdyn-study,trackdyn-tests|study_columns study_runner recovery parser_fuzz compare_runs_tool|$all3|$full_tests" ;;
     *)
         echo "mutants.sh: unknown group $1 (elements, beam, shape, semi_infinite, observe, results, table)" >&2
@@ -273,9 +273,9 @@ shift || true
 scope=("$@")
 if [ ${#scope[@]} -eq 0 ]; then
     scope=(
-        "crates/trackdyn-solver/src/element/*.rs"
-        "crates/trackdyn-solver/src/observe.rs"
-        "crates/trackdyn-solver/src/results.rs"
+        "crates/trackdyn-solver/src/model/element/*.rs"
+        "crates/trackdyn-solver/src/run/envelope.rs"
+        "crates/trackdyn-solver/src/run/results.rs"
         "crates/trackdyn-study/src/table.rs"
     )
 fi

@@ -1,6 +1,6 @@
 //! The solver's share of the bad-input corpus (`tests/corpus/solver_cases.json`): blown-up
 //! runs refused, mesh and train limits checked before they allocate, messages that blame the
-//! field that was set (issue 15, items 1, 2 and 13).
+//! field that was set.
 //!
 
 #[path = "cli_harness.rs"]

@@ -32,7 +32,7 @@ fn json_files(dir: &Path, out: &mut Vec<PathBuf>) {
 fn short_run(what: &str, params: &ModelParams) {
     let m = params.validate().unwrap_or_else(|e| panic!("{what}: {e}")).with_steps_at_most(STEPS);
     let steps = m.solver().steps() as u64;
-    let out = simulate::run(&m, false).unwrap_or_else(|e| panic!("{what}: {e}"));
+    let out = simulate(&m).unwrap_or_else(|e| panic!("{what}: {e}"));
     let r = &out.results;
     assert_eq!(r.steps, steps, "{what}");
     assert!(!r.wheels.is_empty(), "{what}: no wheels");

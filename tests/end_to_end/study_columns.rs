@@ -182,7 +182,7 @@ fn every_result_column_of_a_study_row_equals_the_solver_result() {
         let mut v = base_model();
         v["train"]["speed"] = json!(speed.value(row));
         let m = ModelParams::from_json_value(&v).unwrap().validate().unwrap();
-        let r = simulate::run(&m, false).unwrap().results;
+        let r = simulate(&m).unwrap().results;
         for (name, u, field) in expected_columns() {
             assert_eq!(unit(name).as_deref(), Some(u), "unit of {name}");
             assert_cell(&t, name, row, field(&r));

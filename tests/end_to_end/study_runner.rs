@@ -411,7 +411,7 @@ fn rows_are_bit_identical_whatever_the_lane_grouping() {
         .runs
         .iter()
         .filter_map(|r| r.params.validate().ok())
-        .map(|m| trackdyn_solver::batch::operator_key(&m))
+        .map(|m| trackdyn_solver::run::batch::operator_key(&m))
         .collect();
     let distinct: std::collections::HashSet<_> = keys.iter().collect();
     assert_eq!((keys.len(), distinct.len()), (10, 2), "two operators");

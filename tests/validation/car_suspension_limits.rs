@@ -57,7 +57,7 @@ fn run(vehicles: serde_json::Value, wheels_per_position: usize, dt: f64) -> (Vec
     let m = model(json!({"track": short_track(TRACK),
                          "train": {"speed": V, "start_position": -30.0, "vehicles": vehicles},
                          "solver": {"time_step": dt}}));
-    let r = simulate::run(&m, false).unwrap().results;
+    let r = simulate(&m).unwrap().results;
     let peaks = r
         .wheels
         .chunks(wheels_per_position)

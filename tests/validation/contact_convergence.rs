@@ -5,7 +5,7 @@
 //! mode between pads, 150 m/s also the closest to it now (0.0018 against 0.002), and where the
 //! rigid contact's value jumps by up to a sixth between neighbouring steps. The whole table over
 //! 10–150 m/s, for both laws, comes from `scripts/contact_convergence.sh` (docs/contact.md). The
-//! tolerance is the criterion: 2 % is the accuracy the automatic rule promises for the
+//! tolerance is the convergence criterion: 2 % is the accuracy the automatic rule promises for the
 //! report's peaks, and 0.002 the floor below which the increase (a few hundredths here) is not
 //! read.
 
@@ -34,11 +34,11 @@ fn increase(speed: f64, dt: Option<f64>) -> (f64, f64) {
         }
     })
     .unwrap();
-    let r = simulate::run(&m, false).unwrap().results;
+    let r = simulate(&m).unwrap().results;
     (r.contact_force_increase, r.dt_s)
 }
 
-/// The criterion at `speed`: the automatic step's value within max(0.002, 2 %) of the
+/// The convergence criterion at `speed`: the automatic step's value within max(0.002, 2 %) of the
 /// value at a quarter of that step.
 #[allow(clippy::print_stderr)] // the measured differences, shown with --nocapture
 fn check(speed: f64) {

@@ -281,7 +281,7 @@ fn hertz_coefficient(radius: f64) -> f64 {
     (4.57e-8 * radius.powf(-0.149)).powf(-1.5)
 }
 
-/// The report-like quarter car over the 0.5 mm × 1 m dip.
+/// The report-like quarter car over a 0.5 mm × 1 m cosine dip.
 pub fn quarter_car(speed: f64) -> Case {
     Case {
         m_s: 5750.0,
@@ -410,7 +410,7 @@ fn quarter_car_reference_is_converged() {
 
 /// The solver on the same quarter car, over a track stiff enough to be a rigid rail for the
 /// wheel (EI = 1e12 N·m², pads of 1e12 N/m: the rail deflects ~5e-9 m under the wheel, 5e-5
-/// of the 1e-4 m contact compression), against the reference: the tolerances, force
+/// of the 1e-4 m contact compression), against the reference, to these tolerances: force
 /// max/min within 0.5 % of the maximum, the loss duration within 2 %. The time step 2e-6 s
 /// gives 750 steps per period of the wheel on its Hertz spring (680 Hz) and 5000 over the dip.
 fn solver_case(speed: f64) -> (Reference, trackdyn_solver::Results) {
@@ -435,7 +435,7 @@ fn solver_case(speed: f64) -> (Reference, trackdyn_solver::Results) {
         "output": {"evaluation_window": [0.0, 1.0]}
     });
     let m = trackdyn_solver::ModelParams::from_json_value(&model).unwrap().validate().unwrap();
-    (reference, trackdyn_solver::simulate::run(&m, false).unwrap().results)
+    (reference, trackdyn_solver::simulate(&m).unwrap().results)
 }
 
 #[test]

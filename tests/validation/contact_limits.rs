@@ -32,7 +32,7 @@ fn model(contact: Value) -> Value {
 
 fn run(contact: Value) -> Results {
     let m = ModelParams::from_json_value(&model(contact)).unwrap().validate().unwrap();
-    simulate::run(&m, false).unwrap().results
+    simulate(&m).unwrap().results
 }
 
 #[test]

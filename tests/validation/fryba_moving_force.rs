@@ -40,7 +40,7 @@ fn midspan_history_matches_series() {
             "train": {"speed": v, "vehicles": [{"type": "moving_force", "load": P}]},
             "solver": {"time_step": 5e-4}
         }));
-        let out = trackdyn_solver::simulate::run(&m, true).unwrap();
+        let out = trackdyn_solver::simulate_with_history(&m).unwrap();
         let h = out.history.unwrap();
         let col = |name: &str| &h.iter().find(|c| c.0 == name).unwrap().2;
         let (t, w) = (col("time_s"), col("rail_deflection_m"));

@@ -9,7 +9,7 @@ mod common;
 use common::{column, model};
 use serde_json::{Value, json};
 use std::path::PathBuf;
-use trackdyn_solver::{Model, simulate};
+use trackdyn_solver::{Model, simulate, simulate_with_history};
 
 const L: f64 = 25.0;
 const EI: f64 = 2.87e9 * 2.9;
@@ -71,7 +71,7 @@ fn amplification(x: &[f64]) -> (f64, f64) {
 fn first_mode_decays_and_turns_as_the_single_dof_recursion() {
     let (dt, rho) = (0.02, 0.6);
     let alpha = (1.0 - rho) / (1.0 + rho);
-    let out = simulate::run(&beam(dt, rho, 8.0), true).unwrap();
+    let out = simulate_with_history(&beam(dt, rho, 8.0)).unwrap();
     let h = out.history.unwrap();
     let w = column(&h, "rail_deflection_m");
     let first_free = (L / V / dt).ceil() as usize + 120;
@@ -109,7 +109,7 @@ fn second_order_in_dt_with_a_sprung_mass() {
                       "sprung_mass": 5750.0, "stiffness": 1.595e6, "damping": 0.0, "wheel_mass": 0.0}]},
             "solver": {"time_step": dt, "spectral_radius": 0.7}
         }));
-        let h = simulate::run(&m, true).unwrap().history.unwrap();
+        let h = simulate_with_history(&m).unwrap().history.unwrap();
         (column(&h, "rail_deflection_m").to_vec(), column(&h, "wheel_0.contact_force_n").to_vec())
     };
     let base = 8e-5;
@@ -154,11 +154,9 @@ fn report_car(cars: u32, overrides: &[(&str, Value)]) -> Model {
 /// car.
 #[test]
 fn several_cars_do_not_grow_at_coarse_steps() {
-    let coarse = simulate::run(&report_car(4, &[("steps_per_period", json!(40))]), false).unwrap().results;
+    let coarse = simulate(&report_car(4, &[("steps_per_period", json!(40))])).unwrap().results;
     let fine =
-        simulate::run(&report_car(4, &[("steps_per_period", json!(320)), ("spectral_radius", json!(1.0))]), false)
-            .unwrap()
-            .results;
+        simulate(&report_car(4, &[("steps_per_period", json!(320)), ("spectral_radius", json!(1.0))])).unwrap().results;
     assert_eq!(coarse.spectral_radius, 0.9);
     let close = |a: f64, b: f64, what: &str| {
         assert!((a - b).abs() < 0.01 * b.abs(), "{what}: {a} at 40 steps/period vs {b} at 320");

@@ -6,7 +6,7 @@ use std::f64::consts::PI;
 use std::path::Path;
 
 use serde_json::json;
-use trackdyn_solver::irregularity::Irregularity;
+use trackdyn_solver::model::irregularity::Irregularity;
 use trackdyn_solver::params::IrregularityParams;
 
 fn params(v: serde_json::Value) -> IrregularityParams {

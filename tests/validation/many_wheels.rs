@@ -18,7 +18,7 @@
 mod common;
 use common::{column, model, short_track};
 use serde_json::json;
-use trackdyn_solver::simulate;
+use trackdyn_solver::simulate_with_history;
 
 const G: f64 = 9.81;
 
@@ -37,7 +37,7 @@ fn half_cars_at_the_same_place_equal_the_whole_car() {
         // An explicit step: the automatic rule depends on the (here halved) wheel mass.
         let m = model(json!({"track": short_track(10.0), "train": {"speed": 50.0, "vehicles": vehicles},
                              "solver": {"time_step": 3.0e-4}}));
-        simulate::run(&m, true).unwrap().history.unwrap()
+        simulate_with_history(&m).unwrap().history.unwrap()
     };
     let whole = run(json!([car(1.0, 0.0)]));
     let halves = run(json!([car(0.5, 0.0), car(0.5, 0.0)]));
@@ -76,7 +76,7 @@ fn slow_train_entering_and_leaving_is_quasi_static() {
         "train": {"speed": 2.0, "vehicles": [car(1.0, 0.0), car(1.0, 8.0)]},
         "solver": {"time_step": 2.0e-3}
     }));
-    let out = simulate::run(&m, true).unwrap();
+    let out = simulate_with_history(&m).unwrap();
     let r = &out.results;
     let h = out.history.unwrap();
     let loads = m.train().static_loads();

@@ -13,7 +13,7 @@
 mod common;
 use common::{column, model, short_track};
 use serde_json::json;
-use trackdyn_solver::simulate;
+use trackdyn_solver::simulate_with_history;
 
 const FORCES: [(f64, f64); 4] = [(0.0, 1.0e5), (0.05, 6.0e4), (1.3, 1.5e5), (31.0, 8.0e4)];
 
@@ -32,7 +32,7 @@ fn histories(forces: &[(f64, f64)], rho: f64) -> (Vec<f64>, Vec<f64>) {
         "solver": {"time_step": 2.5e-4, "extra_time": extra, "spectral_radius": rho},
         "output": {"history_points": [1.0]}
     }));
-    let h = simulate::run(&m, true).unwrap().history.unwrap();
+    let h = simulate_with_history(&m).unwrap().history.unwrap();
     (column(&h, "rail_deflection_m").to_vec(), column(&h, "rail_deflection_at_1_m").to_vec())
 }
 

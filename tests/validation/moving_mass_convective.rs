@@ -10,7 +10,7 @@
 mod common;
 use common::{column, model};
 use serde_json::json;
-use trackdyn_solver::simulate;
+use trackdyn_solver::simulate_with_history;
 
 const L: f64 = 10.0; // [m]
 const EI: f64 = 1.26e7; // [N·m²]
@@ -142,7 +142,7 @@ fn moving_mass_with_and_without_convective_terms_matches_modal_solution() {
             "solver": {"convective_terms": convective, "steps_per_element": 6.0}
         }));
         let dt = m.solver().dt();
-        let out = simulate::run(&m, true).unwrap();
+        let out = simulate_with_history(&m).unwrap();
         let h = out.history.unwrap();
         let (w, f) = (column(&h, "rail_deflection_m"), column(&h, "wheel_0.contact_force_n"));
         let (rw, rf) = reference(v, convective, dt, w.len() - 1);

@@ -5,8 +5,9 @@
 mod common;
 use common::model;
 use serde_json::json;
-use trackdyn_solver::observe::{Observer, StepView};
-use trackdyn_solver::{Model, simulate};
+use trackdyn_solver::run::observe::Observer;
+use trackdyn_solver::run::view::StepView;
+use trackdyn_solver::{Model, simulate_with_history};
 
 const L: f64 = 25.0;
 const EI: f64 = 2.87e9 * 2.9;
@@ -23,7 +24,7 @@ fn beam(dt: f64, extra: f64) -> Model {
 }
 
 fn midspan(dt: f64) -> Vec<f64> {
-    let out = simulate::run(&beam(dt, 0.0), true).unwrap();
+    let out = simulate_with_history(&beam(dt, 0.0)).unwrap();
     let h = out.history.unwrap();
     h.into_iter().find(|c| c.0 == "rail_deflection_m").unwrap().2
 }
@@ -72,7 +73,7 @@ impl Observer for Energy<'_> {
 fn energy_conserved_in_free_vibration() {
     let m = beam(1e-3, 0.5);
     let mut e = Energy { model: &m, after_exit: vec![] };
-    simulate::integrate(&m, &mut [&mut e]).unwrap();
+    trackdyn_solver::run::simulate::integrate(&m, &mut [&mut e]).unwrap();
     let e0 = e.after_exit[0];
     assert!(e0 > 0.0 && e.after_exit.len() > 400);
     for &x in &e.after_exit {

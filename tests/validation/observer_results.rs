@@ -1,4 +1,4 @@
-//! The observers (`observe.rs`) against what they observe: a run's contact-force results
+//! The observers (`run/observe.rs`, `run/envelope.rs`) against what they observe: a run's contact-force results
 //! against its own contact-force history (the window and whole-passage extremes, the increases
 //! over the static wheel load (M_s + M_w)·g written here, the low-pass-filtered peak with a
 //! Butterworth filter written here from its analog prototype), the solver's filter against its
@@ -10,7 +10,7 @@ mod common;
 use common::{column, model, rel, short_track};
 use serde_json::json;
 use std::f64::consts::{FRAC_1_SQRT_2, PI, SQRT_2};
-use trackdyn_solver::observe::Butterworth;
+use trackdyn_solver::run::observe::Butterworth;
 
 const MS: f64 = 4000.0; // sprung mass [kg]
 const MW: f64 = 800.0; // wheel mass [kg]
@@ -98,7 +98,7 @@ fn contact_force_results_match_the_recorded_history() {
                   "sprung_mass": MS, "stiffness": 1.0e6, "damping": 2.0e4, "wheel_mass": MW}]},
         "output": {"contact_force_lowpass": FC}
     }));
-    let out = trackdyn_solver::simulate::run(&m, true).unwrap();
+    let out = trackdyn_solver::simulate_with_history(&m).unwrap();
     let h = out.history.unwrap();
     let (front, force) = (column(&h, "front_position_m"), column(&h, "wheel_0.contact_force_n"));
     let (a, b) = m.output().window();
@@ -155,14 +155,14 @@ fn contact_force_results_match_the_recorded_history() {
 /// same samples, so equal to round-off (1e-12).
 #[test]
 fn body_acceleration_results_match_the_recorded_history() {
-    use trackdyn_solver::vehicle::{BodyRole, DofKind};
+    use trackdyn_solver::model::vehicle::{BodyRole, DofKind};
     let bogie = json!({"mass": 2400.0, "pitch_inertia": 1700.0, "wheelbase": 2.5,
                        "primary_stiffness": 1.18e6, "primary_damping": 3.92e4, "wheel_mass": 1900.0});
     let car = json!({"type": "car", "length": 25.0, "front_overhang": 3.75, "bogie_spacing": 17.5,
                      "body_mass": 41_750.0, "body_pitch_inertia": 2.08e6, "secondary_stiffness": 5.32e5,
                      "secondary_damping": 9.02e4, "bogie": bogie});
     let m = model(json!({"track": short_track(50.0), "train": {"speed": 50.0, "vehicles": [car]}}));
-    let out = trackdyn_solver::simulate::run(&m, true).unwrap();
+    let out = trackdyn_solver::simulate_with_history(&m).unwrap();
     let h = out.history.unwrap();
     let front = column(&h, "front_position_m");
     let sys = m.train().system();
@@ -213,7 +213,9 @@ fn body_acceleration_results_match_the_recorded_history() {
 /// damping terms are 2–20% of the spring terms here, so a lost or sign-flipped dashpot fails.
 #[test]
 fn observer_track_results_match_a_state_set_by_hand() {
-    use trackdyn_solver::observe::{Envelope, Observer, StepView};
+    use trackdyn_solver::run::envelope::Envelope;
+    use trackdyn_solver::run::observe::Observer;
+    use trackdyn_solver::run::view::StepView;
     const EI_R: f64 = 1.26e7; // rail [N·m²]
     const KP: f64 = 1.177e8; // pad stiffness [N/m]
     const CP: f64 = 5.0e4; // pad damping [N·s/m]

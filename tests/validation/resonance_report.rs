@@ -68,7 +68,7 @@ fn static_wheel_deflection_matches_two_layer_solution() {
 #[test]
 fn static_reference_of_impact_factor_is_the_influence_line_peak() {
     let m = study_model("model-continuous-slab.json").with_steps_at_most(50); // only R_s is checked; skip most of the passage
-    let out = trackdyn_solver::simulate::run(&m, false).unwrap();
+    let out = trackdyn_solver::simulate(&m).unwrap();
     let p = m.train().static_loads()[0];
     let x = m.output().probe();
     let direct = m.track().rail_deflection(&m.track().static_response(&[(x, p)]).unwrap(), x);

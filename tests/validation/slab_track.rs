@@ -8,7 +8,7 @@ mod common;
 use common::{TwoLayer, model, rel};
 use serde_json::{Value, json};
 use std::collections::BTreeMap;
-use trackdyn_solver::mesh::SlabNodes;
+use trackdyn_solver::model::mesh::SlabNodes;
 
 const EI_R: f64 = 1.26e7; // report rail [N·m²]
 const KP: f64 = 1.177e8; // report pad [N/m]
@@ -355,7 +355,7 @@ fn slab_deflection_matches_the_two_layer_solution() {
 fn track_results_of_a_slow_pass_match_hand_calculations() {
     let slab = json!({"bending_stiffness": EI_S, "mass_per_length": 1067.0});
     let m = model(slab_track(12.0, slab, "semi_infinite", None));
-    let out = trackdyn_solver::simulate::run(&m, false).unwrap();
+    let out = trackdyn_solver::simulate(&m).unwrap();
     let r = &out.results;
     let tr = m.track();
     let (a, b) = m.output().window();

@@ -19,7 +19,7 @@ fn run(speed: f64, refine: f64) -> Results {
         v["solver"]["time_step"] = (auto / refine).into();
     }
     let m = ModelParams::from_json_value(&v).unwrap().validate().unwrap();
-    simulate::run(&m, false).unwrap().results
+    simulate(&m).unwrap().results
 }
 
 /// The peaks that the study tables report: the dynamic rail deflection R_d and the contact-force

@@ -17,7 +17,7 @@
 mod common;
 use common::{eigenvalues_diag_mass, model, short_track};
 use serde_json::json;
-use trackdyn_solver::vehicle::TrainSystem;
+use trackdyn_solver::model::vehicle::TrainSystem;
 
 const G: f64 = 9.81;
 // The report's vehicle with the Wu & Yang (2003) car data (docs/vehicles.md).

@@ -53,7 +53,7 @@ fn run(alpha: f64, c: f64, length: f64, probe: f64) -> f64 {
         "train": {"speed": v, "start_position": -25.0, "vehicles": [{"type": "moving_force", "load": P}]},
         "output": {"probe": probe}
     }));
-    trackdyn_solver::simulate::run(&m, false).unwrap().results.rail_deflection_max_m
+    trackdyn_solver::simulate(&m).unwrap().results.rail_deflection_max_m
 }
 
 /// The closed form and the Fourier integral agree (checks the reference itself).

@@ -78,7 +78,7 @@ fn compare(max_element_length: f64, solver: serde_json::Value) -> (f64, f64, f64
                   "stiffness": KV, "damping": 0.0, "wheel_mass": 0.0}]},
         "solver": solver
     }));
-    let out = trackdyn_solver::simulate::run(&m, true).unwrap();
+    let out = trackdyn_solver::simulate_with_history(&m).unwrap();
     let h = out.history.unwrap();
     let col = |name: &str| h.iter().find(|c| c.0 == name).unwrap_or_else(|| panic!("{name}")).2.clone();
     let (t, w, a) = (col("time_s"), col("rail_deflection_m"), col("vehicle_0.sprung_acceleration_m_s2"));

@@ -1,13 +1,12 @@
 //! Per-step cost of the fast and the reference path, and its scaling with track length and
-//! wheel count (issue 5; run by `scripts/bench.sh`, which prints the table).
+//! wheel count (run by `scripts/bench.sh`, which prints the table).
 //!
 //! `cargo run --release -p trackdyn-solver --example bench -- MODEL.json [REPEATS]`
 #![allow(missing_docs, clippy::print_stdout)]
 
 use serde_json::{Value, json};
 use std::time::Instant;
-use trackdyn_solver::simulate::{SolvePath, run_with};
-use trackdyn_solver::{Model, ModelParams};
+use trackdyn_solver::{Model, ModelParams, RunOptions, SolvePath, simulate_with};
 
 fn build(v: &Value) -> Model {
     ModelParams::from_json_value(v).expect("model parses").validate().expect("model validates")
@@ -17,7 +16,7 @@ fn build(v: &Value) -> Model {
 fn wall(m: &Model, path: SolvePath, steps: usize) -> f64 {
     let m = m.with_steps_at_most(steps);
     let t0 = Instant::now();
-    run_with(&m, false, path).expect("run");
+    simulate_with(&m, RunOptions { history: false, path }).expect("run");
     t0.elapsed().as_secs_f64()
 }
 

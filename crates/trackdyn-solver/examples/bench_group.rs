@@ -1,7 +1,7 @@
 //! µs per run-step, amortised, of W runs of the report model stepped together as one group
-//! (`batch::run_group`) against the same runs one by one (`simulate::run`): the report model
+//! (`run_group`) against the same runs one by one (`simulate`): the report model
 //! at 10, 11, …, 17 m/s, which share one automatic time step and so one track operator, each
-//! cut to the same number of steps (issue 13; run by `scripts/bench.sh`, which prints the
+//! cut to the same number of steps (run by `scripts/bench.sh`, which prints the
 //! table).
 //!
 //! Each figure is the difference of a run of S and one of S/2 steps, divided by the lanes
@@ -13,8 +13,8 @@
 #![allow(missing_docs, clippy::print_stdout)]
 
 use std::time::Instant;
-use trackdyn_solver::batch::{lane_width, run_group, same_operator};
-use trackdyn_solver::lanes::SimdLevel;
+use trackdyn_solver::linalg::lanes::SimdLevel;
+use trackdyn_solver::run::batch::{lane_width, run_group, same_operator};
 use trackdyn_solver::{Model, ModelParams, simulate};
 
 fn median(mut t: Vec<f64>) -> f64 {
@@ -42,7 +42,7 @@ fn wall(models: &[Model], steps: usize, grouped: bool) -> (f64, f64) {
         let refs: Vec<&Model> = cut.iter().collect();
         run_group(&refs, false).into_iter().for_each(|r| drop(r.expect("run")));
     } else {
-        cut.iter().for_each(|m| drop(simulate::run(m, false).expect("run")));
+        cut.iter().for_each(|m| drop(simulate(m).expect("run")));
     }
     (t0.elapsed().as_secs_f64(), cpu_s() - c0)
 }

@@ -1,7 +1,7 @@
 //! µs per banded substitution and per sparse mass-matrix product, per right-hand side, on the
 //! report model's operator Â = K + a₁C + a₀M: the scalar kernels against the lane kernels for
 //! W = 1, 2, 4, 8 lanes at the SIMD level a block of W lanes gets at run time, and for 8 lanes
-//! at every level this CPU runs (issue 13; run by `scripts/bench.sh`, which prints the table).
+//! at every level this CPU runs (run by `scripts/bench.sh`, which prints the table).
 //!
 //! `cargo run --release -p trackdyn-solver --example bench_lanes -- [MODEL.json] [REPEATS]`
 #![allow(missing_docs, clippy::print_stdout)]
@@ -9,8 +9,8 @@
 use std::hint::black_box;
 use std::time::Instant;
 use trackdyn_solver::ModelParams;
-use trackdyn_solver::banded::{BandedLdlt, SparseRows};
-use trackdyn_solver::lanes::{LaneBlock, SimdLevel};
+use trackdyn_solver::linalg::banded::{BandedLdlt, SparseRows};
+use trackdyn_solver::linalg::lanes::{LaneBlock, SimdLevel};
 
 /// The fastest over `50·repeats` windows of about 1 ms of the wall time of one call of `f`
 /// [µs]: on a shared machine the noise only adds time, and a window that short often runs

@@ -44,6 +44,17 @@ pub enum SolverError {
         /// What went wrong.
         what: String,
     },
+    /// The chosen step solver does not implement something the model has: refused by the
+    /// capability check before the first step, never answered as if it were absent.
+    #[error("the {solver} does not implement {what} ({field}); use the fast solve path")]
+    Unsupported {
+        /// The step solver, e.g. `reference path`.
+        solver: &'static str,
+        /// The model field that asks for it, e.g. `train.contact.law`.
+        field: &'static str,
+        /// What it asks for, e.g. `contact springs`.
+        what: &'static str,
+    },
 }
 
 impl SolverError {

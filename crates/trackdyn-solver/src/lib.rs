@@ -10,20 +10,29 @@
 //!   on a **slab** beam EpIp, mp — continuous, or free–free panels of length L_p — on a
 //!   viscoelastic Winkler **foundation** K_CA, C (consistent element matrices).
 //! - **Ends**: semi-infinite beam-on-elastic-foundation elements (Yin 1997, corrected: see
-//!   [`element::semi_infinite`]) on the rail and slab, or free/pinned/clamped ends.
-//! - **Vehicles** ([`vehicle`]): moving force, moving mass, sprung mass, bogie, car, consists,
+//!   [`model::element::semi_infinite`]) on the rail and slab, or free/pinned/clamped ends.
+//! - **Vehicles** ([`model::vehicle`]): moving force, moving mass, sprung mass, bogie, car, consists,
 //!   HSLM-A; the wheels follow the rail surface (rigid contact: a negative contact force is
-//!   flagged, not hidden) or ride on contact springs that can lose contact ([`contact`]), over
-//!   a smooth or irregular rail ([`irregularity`]).
-//! - **Interaction** ([`interaction`]): Yang & Yau's (1997) condensation of the Newmark-
+//!   flagged, not hidden) or ride on contact springs that can lose contact ([`model::contact`]), over
+//!   a smooth or irregular rail ([`model::irregularity`]).
+//! - **Interaction** ([`step::fast`], [`step::reference`]): Yang & Yau's (1997) condensation of the Newmark-
 //!   discretised vehicle equations into the track, with the convective terms of the moving
 //!   contact point (on by default).
-//! - **Time integration** ([`integrator`], [`simulate`]): Newmark-β average acceleration (or
-//!   HHT-α) from static equilibrium; one step contract ([`step`]) for the fast and the
+//! - **Time integration** ([`step::integrator`], [`run::simulate`]): Newmark-β average acceleration (or
+//!   HHT-α) from static equilibrium; one step contract ([`step::StepSolver`]) for the fast and the
 //!   reference path.
-//! - **Results** ([`results`]): impact factor at a probe with R_s from the static influence
+//! - **Results** ([`run::results`]): impact factor at a probe with R_s from the static influence
 //!   line, contact forces, sprung-mass acceleration, pad force, slab deflection, foundation
 //!   load, within an evaluation window that keeps the entry transient out.
+//!
+//! ## The rooms
+//! The crate is four rooms, each a module whose docs open with its contract (what it holds,
+//! what it may import): [`linalg`] (banded, dense and lane kernels), [`model`] (the validated
+//! model and everything it is built of), [`step`] (one time step: the contract, the
+//! integrator, the fast and the reference path) and [`run`] (the time loop, lane groups,
+//! observers, the envelope, results), with the raw input ([`params`]), the errors and the
+//! random generator beside them. This file is the door: the facade below is what a caller
+//! needs; the rooms stay public for tests and benchmarks.
 //!
 //! The crate does no file I/O (except reading an irregularity profile file named in the
 //! model, during validation), starts no threads and prints nothing: the study runner owns
@@ -38,35 +47,25 @@
 //!   "train": {"speed": 40.0, "vehicles": [{"type": "moving_force", "load": 1.0e5}]}
 //! }"#;
 //! let model = ModelParams::from_json_str(text)?.validate()?;
-//! let out = simulate::run(&model, false)?;
+//! let out = simulate(&model)?;
 //! assert!(out.results.impact_factor.abs() < 0.5);
 //! # Ok::<(), trackdyn_solver::SolverError>(())
 //! ```
 
-pub mod banded;
-pub mod batch;
-pub mod contact;
-pub mod dense;
-pub mod element;
-mod error;
-pub mod integrator;
-pub mod interaction;
-pub mod irregularity;
-pub mod lanes;
-pub mod mesh;
-mod model;
-pub mod observe;
+#![deny(rustdoc::broken_intra_doc_links)]
+
+pub mod error;
+pub mod linalg;
+pub mod model;
 pub mod params;
-pub mod reference;
-pub mod resonance;
-pub mod results;
 pub mod rng;
-pub mod simulate;
+pub mod run;
 pub mod step;
-pub mod track;
-pub mod vehicle;
 
 pub use error::{InvalidField, SolverError};
-pub use model::{MAX_STEPS, MIN_TIME_STEP, Model, Output, Solver};
+pub use model::time_step::{MAX_STEPS, MIN_TIME_STEP};
+pub use model::{Model, Output, Solver};
 pub use params::ModelParams;
-pub use results::{Column, Results, Value, VehicleResult, WheelResult};
+pub use run::batch::{lane_width, run_group, run_group_with};
+pub use run::results::{Column, Results, Value, VehicleResult, WheelResult};
+pub use run::simulate::{Outcome, RunOptions, SolvePath, simulate, simulate_with, simulate_with_history};

@@ -1,7 +1,7 @@
 //! The model file: plain named-field structs, deserialised from JSON, SI units throughout.
 //!
 //! These are the *raw* parameters as a user writes them. [`ModelParams::validate`] checks every
-//! value once and builds the validated [`crate::Model`]; nothing downstream re-checks.
+//! value once and builds the validated [`crate::model::Model`]; nothing downstream re-checks.
 //! Unknown keys are rejected (`deny_unknown_fields`), so a typo never silently falls back to a
 //! default.
 
@@ -448,7 +448,7 @@ pub enum VehicleParams {
     /// Table 6.3 and Figure 6.12; Annex E gives its limits of validity) as moving forces: two
     /// power cars, two end coaches and N intermediate coaches on shared (articulated) bogies,
     /// every axle a point force P. The table, the axle layout and their source are in the
-    /// solver's `vehicle/hslm.rs`.
+    /// solver's `model/vehicle/hslm.rs`.
     HslmA {
         /// Offset of the leading axle behind the train front [m]; >= 0.
         #[serde(default)]
@@ -621,13 +621,13 @@ impl Default for OutputParams {
 impl ModelParams {
     /// Parse a model from JSON text. Syntax errors carry line and column; format errors
     /// (unknown keys, wrong types) carry the path of the field.
-    pub fn from_json_str(text: &str) -> Result<Self, crate::SolverError> {
+    pub fn from_json_str(text: &str) -> Result<Self, crate::error::SolverError> {
         let de = &mut serde_json::Deserializer::from_str(text);
         serde_path_to_error::deserialize(de).map_err(|e| format_error(&e))
     }
 
     /// Build a model from an already parsed JSON value; format errors carry the field path.
-    pub fn from_json_value(value: &serde_json::Value) -> Result<Self, crate::SolverError> {
+    pub fn from_json_value(value: &serde_json::Value) -> Result<Self, crate::error::SolverError> {
         serde_path_to_error::deserialize(value).map_err(|e| format_error(&e))
     }
 }
@@ -749,7 +749,7 @@ pub fn unit_of(dotted: &str) -> Option<&'static str> {
     UNITS.iter().find(|(p, _)| *p == key).map(|(_, u)| *u)
 }
 
-fn format_error(e: &serde_path_to_error::Error<serde_json::Error>) -> crate::SolverError {
+fn format_error(e: &serde_path_to_error::Error<serde_json::Error>) -> crate::error::SolverError {
     let inner = e.inner();
     let path = e.path().to_string();
     let msg = if inner.is_syntax() || inner.is_eof() {
@@ -759,7 +759,7 @@ fn format_error(e: &serde_path_to_error::Error<serde_json::Error>) -> crate::Sol
     } else {
         format!("{path}: {inner}")
     };
-    crate::SolverError::Format(msg)
+    crate::error::SolverError::Format(msg)
 }
 
 #[cfg(test)]

@@ -1,7 +1,7 @@
 //! SplitMix64 (Steele, Lea & Flood 2014; S. Vigna's public-domain reference implementation):
 //! a small portable seeded generator with integer operations only, so a seed gives the same
 //! numbers on every machine and thread count. It draws the random rail profiles
-//! ([`crate::irregularity`]) and the study crate's Latin hypercubes.
+//! ([`crate::model::irregularity`]) and the study crate's Latin hypercubes.
 
 /// The SplitMix64 generator.
 #[derive(Debug, Clone)]

@@ -1,9 +1,10 @@
-//! Regression tests of the hardening issue's solver cases: a blown-up run is an error, never
-//! ok (15.1); a huge mesh or train is refused from its fields before it is allocated (15.2);
-//! the messages of extreme speeds and stiffnesses name the field that causes them (15.13).
+//! Regression tests of the solver's hardening: a blown-up run is an error, never ok; a huge
+//! mesh or train is refused from its fields before it is allocated; the messages of extreme
+//! speeds and stiffnesses name the field that causes them.
 
 use serde_json::{Value, json};
-use trackdyn_solver::simulate::{self, GROWTH_LIMIT};
+use trackdyn_solver::run::simulate::GROWTH_LIMIT;
+use trackdyn_solver::simulate;
 use trackdyn_solver::{ModelParams, SolverError};
 
 /// A shipped model file with dotted-path overrides.
@@ -25,14 +26,14 @@ fn shipped(file: &str, overrides: &[(&str, Value)]) -> ModelParams {
 
 fn run_error(p: &ModelParams) -> String {
     let m = p.validate().unwrap();
-    match simulate::run(&m, false) {
+    match simulate(&m) {
         Err(e @ SolverError::Numerical { .. }) => e.to_string(),
         Err(e) => panic!("expected a numerical failure, got {e}"),
         Ok(o) => panic!("a blown-up run passed: impact factor {}", o.results.impact_factor),
     }
 }
 
-/// The first case: 4 steps per period, one step per element, undamped pads, two cars
+/// The first blown-up case found: 4 steps per period, one step per element, undamped pads, two cars
 /// at 90 m/s gave impact factor 1.8e7 and 8545 m of rail deflection, recorded as ok.
 #[test]
 fn unstable_step_is_a_failure() {
@@ -67,7 +68,7 @@ fn absurd_stiffnesses_are_failures() {
 #[test]
 fn physical_run_passes_the_check() {
     let m = shipped("seed-report/model.json", &[("train.speed", json!(150.0))]).validate().unwrap();
-    let r = simulate::run(&m, false).unwrap().results;
+    let r = simulate(&m).unwrap().results;
     let ratio = r.wheel_maxima.rail_deflection_under_wheel_max_whole_m / r.rail_deflection_static_m;
     assert!(ratio > 0.5 && ratio < 0.01 * GROWTH_LIMIT, "deflection ratio {ratio}");
 }

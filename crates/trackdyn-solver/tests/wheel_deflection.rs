@@ -15,7 +15,7 @@ fn deflection_under_a_slow_moving_force_is_hetenyis() {
         "train": {"speed": v, "start_position": -25.0, "vehicles": [{"type": "moving_force", "load": p}]}
     });
     let m_ = ModelParams::from_json_value(&model).unwrap().validate().unwrap();
-    let r = simulate::run(&m_, false).unwrap().results;
+    let r = simulate(&m_).unwrap().results;
     let lambda = (k / (4.0 * ei)).powf(0.25);
     let v_cr = (4.0 * k * ei / (m * m)).powf(0.25);
     let w0 = p * lambda / (2.0 * k) / (1.0 - (v / v_cr).powi(2)).sqrt();

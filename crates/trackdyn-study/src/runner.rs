@@ -7,7 +7,7 @@
 //!
 //! Each run is single-threaded and deterministic, so the table does not depend on the number
 //! of threads. Pending runs whose validated models share a track operator (the same track,
-//! time step and integrator, compared bit for bit: [`trackdyn_solver::batch`]) are grouped,
+//! time step and integrator, compared bit for bit: [`trackdyn_solver::run::batch`]) are grouped,
 //! up to [`RunOptions::lanes`] at a time, and each group is stepped together, one run per
 //! lane of the SIMD kernels; a run's row is bit-identical whatever its group. The groups start
 //! longest first (a run's cost, steps × DOFs, is known once its model validates; a group is
@@ -26,8 +26,8 @@ use std::sync::{Arc, mpsc};
 use std::time::{Duration, Instant};
 
 use rayon::prelude::*;
-use trackdyn_solver::batch::{self, OperatorKey};
-use trackdyn_solver::lanes::SimdLevel;
+use trackdyn_solver::linalg::lanes::SimdLevel;
+use trackdyn_solver::run::batch::{self, OperatorKey};
 use trackdyn_solver::{Model, Results, simulate};
 
 use crate::outdir::{DirError, OutDir, part_metadata, table_metadata};
@@ -151,7 +151,7 @@ pub fn execute(run: &Run) -> (Result<Results, String>, f64) {
     let t0 = Instant::now();
     let r = std::panic::catch_unwind(AssertUnwindSafe(|| {
         let model = run.params.validate().map_err(|e| e.to_string())?;
-        simulate::run(&model, false).map(|o| o.results).map_err(|e| e.to_string())
+        simulate(&model).map(|o| o.results).map_err(|e| e.to_string())
     }))
     .unwrap_or_else(|p| Err(panic_message(p)));
     (r, t0.elapsed().as_secs_f64())

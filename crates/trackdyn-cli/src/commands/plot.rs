@@ -5,7 +5,7 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use anyhow::bail;
-use trackdyn_solver::resonance::Resonance;
+use trackdyn_solver::model::resonance::Resonance;
 
 use crate::plot::figure::{self, Figure, LegendPosition, Panel, Series};
 use crate::plot::table::{Column, Table};

@@ -4,7 +4,7 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 use anyhow::Context;
-use trackdyn_solver::{Value, simulate};
+use trackdyn_solver::{RunOptions, Value, simulate_with};
 use trackdyn_study::model_file;
 
 /// Run one simulation and print its results as one JSON object.
@@ -40,7 +40,8 @@ pub fn run(a: Args) -> anyhow::Result<ExitCode> {
         }
     }
     let t0 = std::time::Instant::now();
-    let out = simulate::run(&model, a.history.is_some()).context("simulation failed")?;
+    let out = simulate_with(&model, RunOptions { history: a.history.is_some(), ..RunOptions::default() })
+        .context("simulation failed")?;
     let wall = t0.elapsed().as_secs_f64();
     let mut obj = serde_json::Map::new();
     obj.insert("run_id".into(), run_id.to_string().into());

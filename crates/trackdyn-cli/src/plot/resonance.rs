@@ -17,7 +17,7 @@ use std::path::Path;
 use anyhow::{Context, bail};
 use serde_json::Value;
 use trackdyn_solver::ModelParams;
-use trackdyn_solver::resonance::Resonance;
+use trackdyn_solver::model::resonance::Resonance;
 use trackdyn_study::model_file;
 
 use super::figure::Marker;

@@ -6,7 +6,7 @@
 //! track: one product with M and one with C over all their right-hand sides at once
 //! ([`SparseRows::mul_lanes`]) and one forward/back substitution of the factor of Â
 //! ([`BandedLdlt::solve_lanes`]), each run a "lane" of a [`LaneBlock`]. The rest of a step is
-//! each run's own and is done by the same code as a run alone ([`crate::simulate`]): placing
+//! each run's own and is done by the same code as a run alone ([`crate::run::simulate`]): placing
 //! the wheels, the bodies' right-hand side and the HHT-α wheel history before the shared
 //! passes; coupling the wheels to u₀ ([`FastStep::couple`]), advancing the motion, the blow-up
 //! checks and the observers after them. The track's state stays in each run's own vectors:
@@ -15,19 +15,22 @@
 //!
 //! **Batch independence.** The lane kernels are per lane bitwise equal to the scalar kernels
 //! of a run alone, so a run's results and histories are bit-identical whether it runs alone
-//! ([`crate::simulate::run`]), in a group of one or in any group with any runs. A lane retires
+//! ([`crate::run::simulate::simulate`]), in a group of one or in any group with any runs. A lane retires
 //! when its run has taken its steps (runs may differ in their number of steps) or fails, with
 //! the error it would have alone; the other lanes go on.
 
 use std::hash::{DefaultHasher, Hash, Hasher};
 
-use crate::banded::{BandedLdlt, SparseRows, SymBanded};
-use crate::integrator::Integrator;
-use crate::interaction::FastStep;
-use crate::lanes::{LaneBlock, SimdLevel};
-use crate::observe::{Envelope, HistoryRecorder, Observer, StepView};
-use crate::simulate::{Loop, Outcome, SolvePath};
-use crate::{Model, SolverError};
+use crate::error::SolverError;
+use crate::linalg::banded::{BandedLdlt, SparseRows, SymBanded};
+use crate::linalg::lanes::{LaneBlock, SimdLevel};
+use crate::model::Model;
+use crate::run::envelope::Envelope;
+use crate::run::observe::{HistoryRecorder, Observer};
+use crate::run::simulate::{Loop, Outcome, SolvePath};
+use crate::run::view::StepView;
+use crate::step::fast::FastStep;
+use crate::step::integrator::Integrator;
 
 /// A hash of what fixes a run's track operator (its K, M and C bit by bit, its time step and
 /// HHT-α parameter): runs with different keys never share an operator; runs with equal keys
@@ -82,7 +85,7 @@ pub fn lane_width() -> usize {
 }
 
 /// Run `models` together where they share an operator: the outcome of each, in order, equal
-/// bit for bit to [`crate::simulate::run`] of it alone. Models that do not all share one
+/// bit for bit to [`crate::run::simulate::simulate`] of it alone. Models that do not all share one
 /// operator are split into groups that do, run one after the other.
 pub fn run_group(models: &[&Model], history: bool) -> Vec<Result<Outcome, SolverError>> {
     let mut out: Vec<Option<Result<Outcome, SolverError>>> = (0..models.len()).map(|_| None).collect();
@@ -102,7 +105,7 @@ pub fn run_group_with(models: &[&Model], history: bool, mut done: impl FnMut(usi
     }
 }
 
-/// The observers of a run alone ([`crate::simulate::run`]): the envelope, then the history
+/// The observers of a run alone ([`crate::run::simulate::simulate`]): the envelope, then the history
 /// recorder when asked for, in that order.
 struct Observers {
     env: Envelope,

@@ -1,7 +1,7 @@
 use super::*;
-use crate::ModelParams;
-use crate::results::Value as Cell;
-use crate::simulate::{run, run_with};
+use crate::params::ModelParams;
+use crate::run::results::Value as Cell;
+use crate::run::simulate::{RunOptions, simulate, simulate_with, simulate_with_history};
 use serde_json::{Value, json};
 
 fn report() -> Value {
@@ -130,11 +130,11 @@ fn operator_classes_are_exact() {
 #[test]
 fn a_run_is_bit_identical_alone_and_in_any_group() {
     let ms = models();
-    let alone: Vec<_> = ms.iter().map(|m| bits(&run(m, true))).collect();
+    let alone: Vec<_> = ms.iter().map(|m| bits(&simulate_with_history(m))).collect();
     // The comparison has something to compare: the runs moved the track, the 1e13 N run failed.
     let peak =
         |o: &Result<Outcome, SolverError>| o.as_ref().map(|o| o.results.contact_force_max_whole_n).unwrap_or(0.0);
-    assert!(run(&ms[6], false).is_ok_and(|o| o.results.contact_force_max_whole_n > 1e4));
+    assert!(simulate(&ms[6]).is_ok_and(|o| o.results.contact_force_max_whole_n > 1e4));
     assert!(alone[4][0].0.contains("does not carry the load"), "{:?}", alone[4][0]);
     let refs: Vec<&Model> = ms.iter().collect();
     let check = |order: &[usize], chunk: usize| {
@@ -168,7 +168,10 @@ fn lanes_agree_with_the_reference_path() {
     let lanes = run_group(&ms.iter().collect::<Vec<_>>(), true);
     for i in [0, 6] {
         let a = lanes[i].as_ref().expect("runs").history.as_ref().expect("history");
-        let b = run_with(&ms[i], true, SolvePath::Reference).expect("runs").history.expect("history");
+        let b = simulate_with(&ms[i], RunOptions { history: true, path: SolvePath::Reference })
+            .expect("runs")
+            .history
+            .expect("history");
         for ((name, _, x), (_, _, y)) in a.iter().zip(&b) {
             let accel = name.contains("acceleration");
             let mut scale = y.iter().fold(0.0f64, |s, v| s.max(v.abs())).max(1e-300);

@@ -7,7 +7,7 @@
 //! 1. The track equation at t+dt is Â·u = r + Σₖ Nₖᵀ Fₖ, with Â = K + a₁C + a₀M constant
 //!    (factored once) and Fₖ the unknown contact force of wheel k (downward on the rail).
 //!    So u = u₀ + Σₖ gₖ Fₖ with u₀ = Â⁻¹r and gₖ = Â⁻¹Nₖᵀ, a dynamic Green's function that
-//!    decays within a few metres of the wheel ([`crate::banded::BandedLdlt::solve_local`]).
+//!    decays within a few metres of the wheel ([`crate::linalg::banded::BandedLdlt::solve_local`]).
 //!    Since Â is constant, gₖ = Σ_d Nₖ[d]·Â⁻¹e_d is a combination of the columns of Â⁻¹ at
 //!    the four DOFs of the wheel's element: those columns are computed when a wheel enters
 //!    an element and reused for every step it spends there (two of them carry over to the
@@ -23,12 +23,12 @@
 //!    system (non-symmetric with the convective terms), for any number of wheels and
 //!    vehicles, at the cost of one banded substitution plus work local to the wheels.
 
-use crate::SolverError;
-use crate::banded::{BandedLdlt, LocalVector};
-use crate::dense::DenseLu;
-pub use crate::step::{Discretisation, History};
-use crate::step::{StepInput, StepOut, StepSolver, contact_force};
-use crate::track::RailPoint;
+use crate::error::SolverError;
+use crate::linalg::banded::{BandedLdlt, LocalVector};
+use crate::linalg::dense::DenseLu;
+use crate::model::track::RailPoint;
+use crate::step::integrator::Discretisation;
+use crate::step::{Capabilities, StepInput, StepOut, StepSolver, contact_force};
 
 /// Relative truncation of the Green's functions: contributions below 1e-17 of the peak are
 /// dropped, far below the 1e-16 round-off of the solution itself.
@@ -309,7 +309,7 @@ pub const CONTACT_TOLERANCE: f64 = 1e-10;
 
 impl FastStep<'_> {
     /// The contact springs' terms at their linearisation F ≈ k_t·δ + f₀, δ = z − w̃ (module
-    /// docs of [`crate::contact`]): on the wheel body's row, +F; on the contact point's row,
+    /// docs of [`crate::model::contact`]): on the wheel body's row, +F; on the contact point's row,
     /// F_j − F = 0. A contact point off the meshed track rests on a rigid rail (w = 0).
     fn contact_rows(&mut self, input: &StepInput<'_>) {
         let train = input.train;
@@ -407,6 +407,8 @@ impl FastStep<'_> {
 }
 
 impl StepSolver for FastStep<'_> {
+    const CAPABILITIES: Capabilities = Capabilities { name: "fast path", contact_springs: true, rail_surface: true };
+
     fn solve(&mut self, input: &StepInput<'_>, u: &mut [f64]) -> Result<(), SolverError> {
         self.fac.solve_in_place(u); // u₀
         self.couple(input, u)

@@ -5,7 +5,7 @@
 //! DOFs are numbered rail (w, θ), then slab (w, θ) — two slab nodes at a panel joint, one per
 //! panel — so every matrix is banded with a half-bandwidth of a few DOFs.
 
-use crate::SolverError;
+use crate::error::SolverError;
 use crate::params::TrackParams;
 
 /// Points closer than this are one mesh station [m].

@@ -33,7 +33,7 @@ pub fn consistent(rho: f64, h: f64) -> Mat4 {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::element::shape::hermite;
+    use crate::model::element::shape::hermite;
 
     /// The closed-form consistent matrix equals a Gauss quadrature of NᵀN (exact for the
     /// degree-6 integrand with 4 points, so agreement to round-off).

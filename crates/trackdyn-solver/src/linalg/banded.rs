@@ -11,7 +11,7 @@
 //! tolerance: the track's dynamic Green's function decays exponentially away from the load,
 //! so the columns the moving contact needs cost only their support.
 
-use crate::SolverError;
+use crate::error::SolverError;
 
 /// A symmetric matrix of order `n` with half-bandwidth `b`, lower band stored by rows:
 /// `data[i*(b+1) + k]` = A[i][i−k] for k = 0..=b.

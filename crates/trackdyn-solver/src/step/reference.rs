@@ -6,23 +6,27 @@
 //! terms become element matrices, non-symmetric with the convective terms), and the body DOFs
 //! are kept as unknowns beside the track DOFs. Nothing is reused between steps, no Green's
 //! function is truncated and no small system is eliminated: it is the straightforward method
-//! that [`crate::interaction::FastStep`] must reproduce to round-off (tests/validation/
-//! fast_path.rs), and the baseline of the benchmark (`scripts/bench.sh`).
+//! that [`crate::step::fast::FastStep`] must reproduce to round-off (the conformance test,
+//! `tests/validation/step_conformance.rs`), and the baseline of the benchmark
+//! (`scripts/bench.sh`). Each wheel follows the rail surface (the irregularity) like on the
+//! fast path; contact springs it does not implement, and its capabilities say so.
 
-use crate::SolverError;
-use crate::banded::SymBanded;
-use crate::step::{StepInput, StepOut, StepSolver, contact_force};
+use crate::error::SolverError;
+use crate::linalg::banded::SymBanded;
+use crate::step::{Capabilities, StepInput, StepOut, StepSolver, contact_force};
 use faer::Mat;
 use faer::linalg::solvers::Solve;
 use faer::sparse::{SparseColMat, Triplet};
 
-/// Wheel kinematics in terms of u over the DOFs of its element: ẇ = Wv·u − bv, ẅ = Wa·u − ba.
+/// Wheel kinematics in terms of u over the DOFs of its element, on the rail surface r under
+/// it: w = N·u + rw, ẇ = Wv·u − bv, ẅ = Wa·u − ba (bv and ba carry −ṙ and −r̈).
 #[derive(Debug, Clone, Copy)]
 struct Kinematics {
     wv: [f64; 4],
     wa: [f64; 4],
     bv: f64,
     ba: f64,
+    rw: f64,
 }
 
 /// The reference path over the effective track matrix Â = K + a₁C + s·a₀M itself.
@@ -51,9 +55,10 @@ fn kinematics(input: &StepInput<'_>, active: &[usize]) -> Vec<Kinematics> {
             let dot = |row: &[f64; 4], v: &[f64]| (0..4).map(|k| row[k] * v[p.dofs[k]]).sum::<f64>();
             let wv: [f64; 4] = std::array::from_fn(|k| d.a1 * s.n[k] + vc * s.dn[k]);
             let wa: [f64; 4] = std::array::from_fn(|k| d.a0 * s.n[k] + 2.0 * vc * d.a1 * s.dn[k] + vc * vc * s.ddn[k]);
-            let bv = dot(&s.n, hist.hv);
-            let ba = dot(&s.n, hist.ha) + 2.0 * vc * dot(&s.dn, hist.hv);
-            Kinematics { wv, wa, bv, ba }
+            let r = input.surface(j);
+            let bv = dot(&s.n, hist.hv) - r.rd;
+            let ba = dot(&s.n, hist.ha) + 2.0 * vc * dot(&s.dn, hist.hv) - r.rdd;
+            Kinematics { wv, wa, bv, ba, rw: r.r }
         })
         .collect()
 }
@@ -61,8 +66,9 @@ fn kinematics(input: &StepInput<'_>, active: &[usize]) -> Vec<Kinematics> {
 /// The contact force of wheel j in the unknowns:
 /// F_j = fw_j − s·m_j ẅ_j − e_j − Σ_l (K_jl q_l + C_jl q̇_l) − Σ_k (K_jk w_k + C_jk ẇ_k)
 /// (s = 1/(1 − α) and e_j the HHT-α history; s = 1, e_j = 0 for average acceleration),
-/// with q̇ = a₁q − h_qv. The track rows get + Nⱼᵀ·(m_j ẅ_j + … ) on the left and
-/// Nⱼᵀ·(fw_j + m_j ba_j + Σ C_jl h_qv,l + Σ C_jk bv_k) on the right.
+/// with q̇ = a₁q − h_qv and w_k, ẇ_k, ẅ_j on the rail surface ([`Kinematics`]). The track rows
+/// get + Nⱼᵀ·(m_j ẅ_j + … ) on the left and
+/// Nⱼᵀ·(fw_j + m_j ba_j + Σ C_jl h_qv,l + Σ (C_jk bv_k − K_jk rw_k)) on the right.
 fn wheel_rows(
     input: &StepInput<'_>,
     n: usize,
@@ -91,11 +97,12 @@ fn wheel_rows(
                 continue;
             }
             let pk = &points[k];
-            let Kinematics { wv, bv, .. } = kin[a2];
+            let Kinematics { wv, bv, rw, .. } = kin[a2];
             for m in 0..4 {
                 over_u.push((pk.dofs[m], kjk * pk.shape.n[m] + cjk * wv[m]));
             }
             r += cjk * bv;
+            r -= kjk * rw;
         }
         for l in 0..train.nq {
             let (kjl, cjl) = (train.kij(wj, l), train.cij(wj, l));
@@ -116,7 +123,8 @@ fn wheel_rows(
     }
 }
 
-/// Body rows: (K_qq + a₁C_qq + a₀M_qq) q + Σ_j (K_qj w_j + C_qj ẇ_j) = r_q + Σ_j C_qj bv_j.
+/// Body rows: (K_qq + a₁C_qq + s·a₀M_qq) q + Σ_j (K_qj N_j·u + C_qj Wv_j·u)
+/// = r_q + Σ_j (C_qj bv_j − K_qj rw_j).
 fn body_rows(input: &StepInput<'_>, n: usize, active: &[usize], kin: &[Kinematics], t: &mut Triplets, rhs: &mut [f64]) {
     let (train, d) = (input.train, input.d);
     for i in 0..train.nq {
@@ -134,11 +142,12 @@ fn body_rows(input: &StepInput<'_>, n: usize, active: &[usize], kin: &[Kinematic
                 continue;
             }
             let p = &input.points[j];
-            let Kinematics { wv, bv, .. } = kin[a];
+            let Kinematics { wv, bv, rw, .. } = kin[a];
             for m in 0..4 {
                 t.push(Triplet::new(n + i, p.dofs[m], k * p.shape.n[m] + c * wv[m]));
             }
             rhs[n + i] += c * bv;
+            rhs[n + i] -= k * rw;
         }
     }
 }
@@ -167,9 +176,9 @@ impl ReferenceStep<'_> {
             let p = &points[active[a]];
             (0..4).map(|m| wv[m] * u[p.dofs[m]]).sum::<f64>() - bv
         };
-        let wpos = |j: usize| {
-            let p = &points[j];
-            (0..4).map(|m| p.shape.n[m] * u[p.dofs[m]]).sum::<f64>()
+        let wpos = |a: usize| {
+            let p = &points[active[a]];
+            (0..4).map(|m| p.shape.n[m] * u[p.dofs[m]]).sum::<f64>() + kin[a].rw
         };
         self.out.force.clear();
         for j in 0..train.nw {
@@ -181,7 +190,7 @@ impl ReferenceStep<'_> {
                 let inertia = train.mw[j] * d.inertia * acc;
                 let coupled = active.iter().enumerate().map(move |(a2, &k)| {
                     let wk = train.w_index(k);
-                    train.kij(wj, wk) * wpos(k) + train.cij(wj, wk) * wdot(a2)
+                    train.kij(wj, wk) * wpos(a2) + train.cij(wj, wk) * wdot(a2)
                 });
                 std::iter::once(inertia).chain(coupled)
             });
@@ -192,6 +201,10 @@ impl ReferenceStep<'_> {
 }
 
 impl StepSolver for ReferenceStep<'_> {
+    /// The wheels are assembled into the track elements as rigid contacts: no contact springs.
+    const CAPABILITIES: Capabilities =
+        Capabilities { name: "reference path", contact_springs: false, rail_surface: true };
+
     fn solve(&mut self, input: &StepInput<'_>, u: &mut [f64]) -> Result<(), SolverError> {
         let train = input.train;
         let (n, nq, nw) = (self.a_hat.n(), train.nq, train.nw);

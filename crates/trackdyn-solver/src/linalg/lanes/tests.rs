@@ -1,6 +1,6 @@
 use super::*;
-use crate::ModelParams;
-use crate::banded::SymBanded;
+use crate::linalg::banded::SymBanded;
+use crate::params::ModelParams;
 use faer::Mat;
 use faer::linalg::solvers::Solve;
 
@@ -244,67 +244,6 @@ fn lane_block_accessors_and_levels() {
         assert_eq!(x.row(4), [0.0, 5.0, -7.0]);
         assert_eq!(x.lane(0), [0.0; 5]);
         assert_eq!((x.n(), x.lanes(), x.level()), (5, 3, level));
-    }
-}
-
-/// The table entries are 2^(j/16) to within one unit in the last place of libm's exp2 (an
-/// independent evaluation), and strictly increasing within [1, 2).
-#[test]
-fn octave_table_is_two_to_the_sixteenths() {
-    for (j, &c) in OCTAVE.iter().enumerate() {
-        let r = (j as f64 / 16.0).exp2();
-        assert!((c - r).abs() <= f64::EPSILON * r, "j={j}: {c} vs {r}");
-        assert!((1.0..2.0).contains(&c));
-        if j > 0 {
-            assert!(c > OCTAVE[j - 1]);
-        }
-    }
-}
-
-/// Log-spaced time steps from 1e-7 s to 1 s, each with its neighbours one ulp away, and the
-/// grid points themselves.
-fn sample_steps() -> Vec<f64> {
-    let mut v: Vec<f64> = (0..=7000).map(|i| 10f64.powf(-7.0 + i as f64 / 1000.0)).collect();
-    for k in 0..=16 * 24 {
-        let g = (-(k as f64) / 16.0).exp2();
-        v.extend([g.next_down(), g, g.next_up()]);
-    }
-    v.sort_by(f64::total_cmp);
-    v
-}
-
-/// The grid rounding never rounds up, loses at most a factor 2^(−1/16) (up to the table's
-/// rounding, ~1 ulp: the bound allows 1e-15 relative), is idempotent and monotone, and its
-/// index k agrees with the independent ⌈−16·log₂ dt⌉ away from grid points and with libm's
-/// 2^(−k/16) to 2 ulp.
-#[test]
-fn grid_time_step_rounds_down_onto_the_grid() {
-    let factor = (-1.0f64 / 16.0).exp2();
-    let mut prev = 0.0;
-    for dt in sample_steps() {
-        let (g, k) = grid_time_step(dt).expect("valid step");
-        assert!(g <= dt, "{dt:e} rounded up to {g:e}");
-        assert!(g >= dt * factor * (1.0 - 1e-15), "{dt:e} rounded down too far, to {g:e}");
-        assert_eq!(grid_time_step(g), Some((g, k)), "not idempotent at {dt:e}");
-        assert!(g >= prev, "not monotone at {dt:e}");
-        prev = g;
-        let r = (-(k as f64) / 16.0).exp2();
-        assert!((g - r).abs() <= 2.0 * f64::EPSILON * r, "k={k}: {g:e} vs {r:e}");
-        let x = -16.0 * dt.log2();
-        if (x - x.round()).abs() > 1e-6 {
-            assert_eq!(k, x.ceil() as i64, "index at {dt:e}");
-        }
-    }
-    assert_eq!(grid_time_step(1.0), Some((1.0, 0)));
-    assert_eq!(grid_time_step(0.5), Some((0.5, 16)));
-    assert_eq!(grid_time_step(1.999), Some((OCTAVE[15], -15)));
-    assert_eq!(grid_time_step(2.0), Some((2.0, -16)));
-}
-
-#[test]
-fn grid_time_step_rejects_invalid_steps() {
-    for dt in [0.0, -0.0, -1e-4, f64::NAN, f64::INFINITY, f64::MIN_POSITIVE / 2.0] {
-        assert_eq!(grid_time_step(dt), None, "{dt:e}");
     }
 }
 

@@ -18,7 +18,7 @@
 use crate::rng::SplitMix64;
 use std::f64::consts::PI;
 
-use crate::SolverError;
+use crate::error::SolverError;
 use crate::error::{Checker, compact};
 use crate::params::{IrregularityParams, Spectrum};
 

@@ -1,35 +1,47 @@
-//! The time loop over the coupled vehicle–track system (docs/architecture.md, "The step
-//! loop").
+//! The time loop over the coupled vehicle–track system (docs/architecture.md, "Time
+//! integration").
 //!
 //! A run factors the track's static stiffness K once (the static start and the observers'
 //! static response use it), starts from the static equilibrium of the train standing at its
-//! start position, forms and factors Â = K + a₁C + s·a₀M once ([`crate::integrator`]), and at
+//! start position, forms and factors Â = K + a₁C + s·a₀M once ([`crate::step::integrator`]), and at
 //! every step builds the right-hand sides (the track's from its [`Motion`], the bodies' by the
 //! train), solves the step through a [`StepSolver`] (the fast path or the reference path),
 //! advances the motion and tells the observers.
 
-use crate::banded::{BandedLdlt, SparseRows};
-use crate::integrator::{Integrator, Motion};
-use crate::interaction::FastStep;
-use crate::observe::{Envelope, HistoryRecorder, Observer, StepView};
-use crate::reference::ReferenceStep;
-use crate::results::Results;
-use crate::step::{Discretisation, History, StepInput, StepOut, StepSolver, Surface};
-use crate::track::RailPoint;
-use crate::{Model, SolverError};
-
-pub use crate::integrator::Newmark;
+use crate::error::SolverError;
+use crate::linalg::banded::{BandedLdlt, SparseRows};
+use crate::model::Model;
+use crate::model::track::RailPoint;
+use crate::run::envelope::Envelope;
+use crate::run::observe::{HistoryRecorder, Observer};
+use crate::run::results::Results;
+use crate::run::view::StepView;
+use crate::step::assemble::{body_rhs, point_acceleration, wheel_history_forces};
+use crate::step::fast::FastStep;
+use crate::step::integrator::{Discretisation, Integrator, Motion};
+use crate::step::reference::ReferenceStep;
+use crate::step::{Capabilities, History, StepInput, StepOut, StepSolver, Surface, check_capabilities};
 
 /// How each step's coupled system is solved.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum SolvePath {
     /// The track factored once, the wheels coupled through cached Green's function columns
-    /// ([`crate::interaction`]): the default.
+    /// ([`crate::step::fast`]): the default.
     #[default]
     Fast,
     /// The whole coupled system assembled and factored by faer's sparse LU at every step
-    /// ([`crate::reference`]): the baseline the fast path is tested and benchmarked against.
+    /// ([`crate::step::reference`]): the baseline the fast path is tested and benchmarked against.
     Reference,
+}
+
+impl SolvePath {
+    /// What the step solver of this path implements.
+    pub fn capabilities(self) -> Capabilities {
+        match self {
+            SolvePath::Fast => FastStep::CAPABILITIES,
+            SolvePath::Reference => ReferenceStep::CAPABILITIES,
+        }
+    }
 }
 
 /// What a run produced.
@@ -41,21 +53,40 @@ pub struct Outcome {
     pub history: Option<Vec<(String, &'static str, Vec<f64>)>>,
 }
 
-/// Run the model: its results, and its time histories when `history` is set.
-pub fn run(model: &Model, history: bool) -> Result<Outcome, SolverError> {
-    run_with(model, history, SolvePath::Fast)
+/// What a run records and how it solves its steps.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct RunOptions {
+    /// Record the time histories ([`Outcome::history`]) besides the peak results.
+    pub history: bool,
+    /// How each step's coupled system is solved.
+    pub path: SolvePath,
 }
 
-/// [`run`] on a chosen solve path.
-pub fn run_with(model: &Model, history: bool, path: SolvePath) -> Result<Outcome, SolverError> {
+impl RunOptions {
+    /// Peak results and time histories, on the fast path.
+    pub const WITH_HISTORY: RunOptions = RunOptions { history: true, path: SolvePath::Fast };
+}
+
+/// Run the model on the fast path: its peak results (no time histories).
+pub fn simulate(model: &Model) -> Result<Outcome, SolverError> {
+    simulate_with(model, RunOptions::default())
+}
+
+/// Run the model on the fast path: its peak results and its time histories.
+pub fn simulate_with_history(model: &Model) -> Result<Outcome, SolverError> {
+    simulate_with(model, RunOptions::WITH_HISTORY)
+}
+
+/// Run the model as `options` say.
+pub fn simulate_with(model: &Model, options: RunOptions) -> Result<Outcome, SolverError> {
     let mut env = Envelope::new(model);
-    let mut rec = history.then(|| HistoryRecorder::new(model));
+    let mut rec = options.history.then(|| HistoryRecorder::new(model));
     {
         let mut obs: Vec<&mut dyn Observer> = vec![&mut env];
         if let Some(r) = rec.as_mut() {
             obs.push(r);
         }
-        integrate_with(model, &mut obs, path)?;
+        integrate_with(model, &mut obs, options.path)?;
     }
     Ok(Outcome { results: env.finish(model), history: rec.map(|r| r.columns) })
 }
@@ -119,13 +150,6 @@ pub fn integrate(model: &Model, observers: &mut [&mut dyn Observer]) -> Result<(
 /// [`integrate`] on a chosen solve path.
 pub fn integrate_with(model: &Model, observers: &mut [&mut dyn Observer], path: SolvePath) -> Result<(), SolverError> {
     let tr = &model.track;
-    if path == SolvePath::Reference && !model.train.system.contact_law.is_rigid() {
-        return Err(SolverError::invalid(
-            "train.contact.law",
-            "must be rigid on the reference solve path (it assembles the wheels into the track elements; contact springs are solved on the fast path only)",
-            "a contact spring",
-        ));
-    }
     let int = Integrator::new(model.solver.dt, model.solver.alpha);
     let a_hat = int.effective_matrix(&tr.k, &tr.m, &tr.c);
     let lp = Loop::start(model, int, observers, path)?;
@@ -194,14 +218,15 @@ pub(crate) struct Loop<'m> {
 }
 
 impl<'m> Loop<'m> {
-    /// Factor K, start the observers, find the static state on `path` and build the loop
-    /// from it.
+    /// Check that `path` implements everything the model has ([`check_capabilities`]), factor
+    /// K, start the observers, find the static state on `path` and build the loop from it.
     pub(crate) fn start(
         model: &'m Model,
         int: Integrator,
         observers: &mut [&mut dyn Observer],
         path: SolvePath,
     ) -> Result<Self, SolverError> {
+        check_capabilities(path.capabilities(), model)?;
         let tr = &model.track;
         let k_fac = tr.k.ldlt()?;
         for o in observers.iter_mut() {
@@ -293,8 +318,8 @@ impl<'m> Loop<'m> {
         let t = step as f64 * model.solver.dt;
         let front = model.train.start_position + model.train.speed * t;
         self.wheels.locate(model, front, model.train.speed);
-        sys.wheel_history_forces(&self.int, &self.wheel_e, &mut self.wheel_f);
-        sys.body_rhs(&self.bodies, &mut self.rq);
+        wheel_history_forces(sys, &self.int, &self.wheel_e, &mut self.wheel_f);
+        body_rhs(sys, &self.bodies, &mut self.rq);
         (t, front)
     }
 
@@ -331,7 +356,7 @@ impl<'m> Loop<'m> {
         self.track.swap_x(un);
         // The wheels' accelerations first: advancing the track overwrites its history.
         for j in 0..self.wheel_e.len() {
-            let acc = self.track.point_acceleration(&self.int, &self.wheels.points[j], self.d.v_conv);
+            let acc = point_acceleration(&self.track, &self.int, &self.wheels.points[j], self.d.v_conv);
             self.wheel_e[j] = self.int.next_history(acc, self.wheel_e[j]);
         }
         self.track.advance(&self.int);

@@ -17,10 +17,11 @@
 //! kernels are compiled for each level through `pulp`, in safe code: AVX-512 (8 doubles per
 //! instruction), AVX2 (4), SSE4.2 (2) or scalar code.
 //!
-//! **Time-step grid.** [`grid_time_step`] rounds a time step down onto the geometric grid
-//! 2^(−k/16) s, so that runs whose automatic steps differ by less than 4.4 % can share one.
+//! Which runs share an operator is the run room's business ([`crate::run::batch`]); the
+//! automatic time step is rounded onto a grid so that nearby runs do
+//! ([`crate::model::time_step::grid_time_step`]).
 
-use crate::banded::{BandedLdlt, SparseRows};
+use crate::linalg::banded::{BandedLdlt, SparseRows};
 use pulp::{Simd, WithSimd};
 
 /// An instruction-set level of the lane kernels.
@@ -625,53 +626,6 @@ impl<S: Simd> Kernel<'_, S> {
             }
         }
     }
-}
-
-/// Grid points per octave of [`grid_time_step`].
-pub const DT_GRID_PER_OCTAVE: u32 = 16;
-
-/// 2^(j/16) for j = 0..16, correctly rounded (computed to 60 digits, then rounded once).
-const OCTAVE: [f64; 16] = [
-    1.0,
-    1.0442737824274138,
-    1.0905077326652577,
-    1.1387886347566916,
-    1.189207115002721,
-    1.241857812073484,
-    1.2968395546510096,
-    1.3542555469368927,
-    std::f64::consts::SQRT_2,
-    1.4768261459394993,
-    1.5422108254079407,
-    1.6104903319492543,
-    1.681792830507429,
-    1.7562521603732995,
-    1.8340080864093424,
-    1.9152065613971474,
-];
-
-/// The time step `dt_s` [s] rounded down onto the geometric grid 2^(−k/16) s (k an integer),
-/// with k its grid index; `None` unless `dt_s` is finite, positive and normal.
-///
-/// The grid point is 2^e·c_j with 2^e the binade of `dt_s` and c_j the largest of the 16
-/// correctly rounded constants 2^(j/16) not above its significand, so the result is exact
-/// and the same on every platform (no `powf`): never above `dt_s`, above
-/// 2^(−1/16)·`dt_s` up to the rounding of c_j (one unit in the last place), unchanged when
-/// applied again, and monotone in `dt_s`. Runs whose automatic steps fall between the same two
-/// grid points share a step, and so an operator.
-pub fn grid_time_step(dt_s: f64) -> Option<(f64, i64)> {
-    if !(dt_s > 0.0 && dt_s.is_normal()) {
-        return None;
-    }
-    let bits = dt_s.to_bits();
-    let biased = (bits >> 52) as i64; // sign bit is 0
-    let e = biased - 1023;
-    let significand = f64::from_bits((bits & ((1u64 << 52) - 1)) | (1023u64 << 52));
-    let j = OCTAVE.iter().rposition(|&c| c <= significand).expect("OCTAVE[0] = 1 is not above a significand");
-    // 2^e exactly: biased exponent in 1..=2046.
-    let scale = f64::from_bits((biased as u64) << 52);
-    let k = -(DT_GRID_PER_OCTAVE as i64 * e + j as i64);
-    Some((OCTAVE[j] * scale, k))
 }
 
 #[cfg(test)]

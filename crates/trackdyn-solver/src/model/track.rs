@@ -1,14 +1,14 @@
-//! The validated track: its layers' properties, the mesh ([`crate::mesh`]) and the assembled
+//! The validated track: its layers' properties, the mesh ([`crate::model::mesh`]) and the assembled
 //! constant matrices K, M, C.
 
-use crate::SolverError;
-use crate::banded::SymBanded;
-use crate::element::beam;
-use crate::element::semi_infinite::{SemiInfinite, Side};
-use crate::element::shape::{ShapeRow, hermite};
 use crate::error::Checker;
-use crate::irregularity::Irregularity;
-use crate::mesh::{MERGE_TOL, Mesh, SlabNodes};
+use crate::error::SolverError;
+use crate::linalg::banded::SymBanded;
+use crate::model::element::beam;
+use crate::model::element::semi_infinite::{SemiInfinite, Side};
+use crate::model::element::shape::{ShapeRow, hermite};
+use crate::model::irregularity::Irregularity;
+use crate::model::mesh::{MERGE_TOL, Mesh, SlabNodes};
 use crate::params::{EndKind, TrackParams};
 
 /// A beam layer's validated properties.

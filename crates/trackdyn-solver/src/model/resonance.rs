@@ -41,15 +41,3 @@ impl Resonance {
         self.spacing * self.frequency / f64::from(n)
     }
 }
-
-impl crate::Model {
-    /// The report's estimate for this model's rail, pads and heaviest wheel; `None` without
-    /// pads.
-    pub fn resonance(&self) -> Option<Resonance> {
-        let pads = self.track.pad_props?;
-        let (kp, sp) = (pads.stiffness, pads.spacing);
-        let sys = &self.train.system;
-        let mw = (0..sys.nw).map(|j| sys.wheel_mass(j)).fold(0.0f64, f64::max);
-        Some(Resonance::new(self.track.rail.ei, self.track.rail.m, kp / sp, mw, sp))
-    }
-}

@@ -1,5 +1,5 @@
 //! Vehicles as linear multibody systems whose wheels follow the rail surface (rigid contact) or
-//! ride on contact springs ([`crate::contact`]; `TrainSystem::with_contact` puts them there).
+//! ride on contact springs ([`crate::model::contact`]; `TrainSystem::with_contact` puts them there).
 //!
 //! Every vehicle model — moving force, moving mass, sprung mass, rigid bogie ([`bogie`]), four-
 //! axle car ([`car`]), and the HSLM-A trains of EN 1991-2 ([`hslm`]) — is assembled into one
@@ -7,7 +7,7 @@
 //! M_qq, wheel displacements w (one per wheel, equal to the rail deflection under it), and
 //! stiffness and damping matrices over [q; w] built from springs between linear combinations of
 //! those DOFs. Wheel masses and static loads complete it. The interaction solver
-//! ([`crate::interaction`]) needs nothing else, so a new vehicle kind is only a new way of
+//! ([`crate::step::fast`]) needs nothing else, so a new vehicle kind is only a new way of
 //! filling these matrices.
 //!
 //! Sign conventions: bounce positive downward; pitch positive when points ahead (towards the
@@ -18,11 +18,10 @@ pub mod bogie;
 pub mod car;
 pub mod hslm;
 
-use crate::SolverError;
-use crate::contact::ContactLaw;
-use crate::dense::DenseLu;
 use crate::error::Checker;
-use crate::integrator::{Integrator, Motion};
+use crate::error::SolverError;
+use crate::linalg::dense::DenseLu;
+use crate::model::contact::ContactLaw;
 use crate::params::{TrainParams, VehicleParams};
 
 /// What a body DOF describes.
@@ -42,7 +41,7 @@ pub enum BodyRole {
     /// A bogie frame.
     Bogie,
     /// A wheel (wheelset) on a contact spring: its unsprung mass, a DOF of its own when the
-    /// contact law is not rigid ([`crate::contact`]).
+    /// contact law is not rigid ([`crate::model::contact`]).
     Wheel,
 }
 
@@ -227,25 +226,6 @@ impl TrainSystem {
                 self.fw[j] - (0..nq).map(|l| self.kij(wi, l) * q[l]).sum::<f64>()
             })
             .collect())
-    }
-
-    /// The bodies' right-hand side of a step, r_q = F_q + M_qq·x_a + C_qq·h_qv, with x_a the
-    /// bodies' inertia history (h_qa, or with HHT-α s·(h_qa − α·E)) and h_qv their velocity
-    /// history ([`crate::integrator::Motion`]).
-    pub fn body_rhs(&self, bodies: &Motion, rq: &mut [f64]) {
-        let (xq, hqv) = (bodies.inertia_history(), bodies.hv());
-        let nq = self.nq;
-        for i in 0..nq {
-            rq[i] = self.fq[i] + self.mq[i] * xq[i] + (0..nq).map(|l| self.cij(i, l) * hqv[l]).sum::<f64>();
-        }
-    }
-
-    /// The wheels' HHT-α history forces α·s·m_j·E_j [N] from their histories `e` (nothing for
-    /// average acceleration, where `e` is empty).
-    pub fn wheel_history_forces(&self, int: &Integrator, e: &[f64], out: &mut [f64]) {
-        for j in 0..e.len() {
-            out[j] = int.alpha * int.inertia * self.mw[j] * e[j];
-        }
     }
 
     /// The body DOFs' stiffness K_qq with the wheels held (a rigid track), row-major nq × nq.

@@ -18,9 +18,7 @@
 //! with K or with the contact forces is needed, only vector updates
 //! (docs/architecture.md, "Time integration").
 
-use crate::banded::SymBanded;
-use crate::step::Discretisation;
-use crate::track::RailPoint;
+use crate::linalg::banded::SymBanded;
 
 /// Newmark-β constants (β = 1/4, γ = 1/2: average acceleration, unconditionally stable,
 /// no numerical damping, second order).
@@ -94,6 +92,25 @@ impl Newmark {
             each(i, a, ha[i]);
         }
     }
+}
+
+/// Newmark-discretisation constants of one solve: ẋ = a₁x − h_v, ẍ = a₀x − h_a.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Discretisation {
+    /// a₀ = 1/(β dt²) [1/s²]; 0 for a static solve.
+    pub a0: f64,
+    /// a₁ = γ/(β dt) [1/s]; 0 for a static solve.
+    pub a1: f64,
+    /// Speed entering the convective terms [m/s]: V, or 0 to drop them.
+    pub v_conv: f64,
+    /// Factor on the vehicle's inertia forces [-]: 1/(1 − α) for HHT-α, 1 for Newmark's average
+    /// acceleration and for a static solve. (The track's is already in Â.)
+    pub inertia: f64,
+}
+
+impl Discretisation {
+    /// The static solve: no inertia, no damping, no convective terms.
+    pub const STATIC: Discretisation = Discretisation { a0: 0.0, a1: 0.0, v_conv: 0.0, inertia: 1.0 };
 }
 
 /// The time integrator of a run: Newmark's constants for its step, and HHT-α's α and inertia
@@ -214,23 +231,6 @@ impl Motion {
     /// Copy the new step's displacements in place. Call [`Motion::advance`] next.
     pub fn set_x(&mut self, x: &[f64]) {
         self.x.copy_from_slice(x);
-    }
-
-    /// Acceleration of a wheel following the rail at `p` [m/s²] once the new displacements are
-    /// in place and before [`Motion::advance`]: N·ü + 2V·N′·u̇ + V²·N″·u (V = `v_conv`, 0 to
-    /// drop those terms), with u̇ = a₁u − h_v and ü = a₀u − h_a; 0 on a rigid rail.
-    pub fn point_acceleration(&self, int: &Integrator, p: &RailPoint, v_conv: f64) -> f64 {
-        if !p.active {
-            return 0.0;
-        }
-        let (nm, s, vc) = (&int.newmark, &p.shape, v_conv);
-        (0..4)
-            .map(|k| {
-                let d = p.dofs[k];
-                let (ud, udd) = (nm.a1 * self.x[d] - self.hv[d], nm.a0 * self.x[d] - self.ha[d]);
-                s.n[k] * udd + 2.0 * vc * s.dn[k] * ud + vc * vc * s.ddn[k] * self.x[d]
-            })
-            .sum()
     }
 
     /// Velocities, accelerations and history terms of the step whose displacements were just

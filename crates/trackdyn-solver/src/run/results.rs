@@ -5,11 +5,11 @@
 //! quantity sampled under each wheel at every step and reduced to its maximum, in the
 //! `wheel_maxima!` list at the end of this file: one entry there gives the column, its
 //! per-wheel columns `wheel_{j}.NAME`, the field of [`WheelResult`] and [`Results`], and the
-//! sampling in the envelope ([`crate::observe::Envelope`]).
+//! sampling in the envelope ([`crate::run::envelope::Envelope`]).
 
 use serde::Serialize;
 
-use crate::observe::StepView;
+use crate::run::view::StepView;
 
 /// Results of one wheel.
 #[derive(Debug, Clone, PartialEq, Serialize)]

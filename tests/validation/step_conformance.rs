@@ -1,0 +1,246 @@
+//! The step contract's conformance matrix: the fast path (track factored once, wheels coupled
+//! through cached Green's-function columns and a small dense system) against the reference
+//! path (the whole coupled Yang & Yau system assembled and factored by faer's sparse LU at
+//! every step) over every combination of
+//! {smooth rail, cosine dip, random profile} × {rigid, linear, Hertz contact} ×
+//! {Newmark average acceleration, HHT-α} × {sprung mass, car, two-car consist}.
+//! Both solve the same linear equations at every step, so in every cell they either agree to
+//! round-off or one of them refuses the model with the capability error before the first
+//! step ([`SolverError::Unsupported`]): no cell may give a different answer silently.
+//!
+//! The runs are short (the wheels enter from the semi-infinite end zone and pass the
+//! irregularity's first metre; about 600 steps) so that the whole matrix takes seconds.
+
+mod common;
+
+use serde_json::{Value, json};
+use std::path::PathBuf;
+use trackdyn_solver::{Model, ModelParams, RunOptions, SolvePath, SolverError, simulate_with};
+
+/// Agreement of deflections and forces, relative to the column's largest magnitude (see
+/// `assert_paths_agree`).
+const TOL: f64 = 1e-8;
+/// Agreement of body accelerations, relative to max(scale, 1 m/s²).
+const ACCEL_TOL: f64 = 1e-6;
+
+/// Distance the train's front travels in each run [m]: from 0.5 m ahead of the mesh over the
+/// dip (centred at 0.5 m, 1 m long) and the random profile's ramp (0.5 m).
+const TRAVEL: f64 = 1.5;
+
+const SURFACES: [&str; 3] = ["smooth", "cosine dip", "random profile"];
+const CONTACTS: [&str; 3] = ["rigid", "linear", "hertz"];
+/// (name, spectral radius ρ∞): 1 is Newmark's average acceleration.
+const INTEGRATORS: [(&str, f64); 2] = [("Newmark", 1.0), ("HHT-α", 0.8)];
+
+fn read_json(rel: &str) -> Value {
+    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join(rel);
+    serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
+}
+
+fn irregularity(surface: &str) -> Option<Value> {
+    match surface {
+        "smooth" => None,
+        // The 0.5 mm × 1 m dip at 40 m/s that once separated the paths (contact force max
+        // 1.992e5 N fast against 1.363e5 N on a reference path that ignored the surface).
+        "cosine dip" => Some(json!({"kind": "cosine_dip", "depth": 5.0e-4, "length": 1.0, "centre": 0.5})),
+        "random profile" => Some(json!({"kind": "random", "spectrum": "german_high", "wavelength_min": 0.5,
+                                        "wavelength_max": 10.0, "seed": 7, "components": 200,
+                                        "ramp_length": 0.5})),
+        _ => unreachable!(),
+    }
+}
+
+fn contact(law: &str) -> Value {
+    match law {
+        "rigid" => json!({"law": "rigid"}),
+        "linear" => json!({"law": "linear", "stiffness": 1.0e9}),
+        "hertz" => json!({"law": "hertz", "wheel_radius": 0.43}),
+        _ => unreachable!(),
+    }
+}
+
+fn vehicles(kind: &str) -> Value {
+    let report = read_json("../studies/seed-report/model.json");
+    let car = read_json("../studies/trains/report-car.json");
+    match kind {
+        "sprung mass" => report["train"]["vehicles"].clone(),
+        "car" => car["train"]["vehicles"].clone(),
+        "two-car consist" => {
+            let mut v = car["train"]["vehicles"].clone();
+            v[0]["count"] = json!(2);
+            v
+        }
+        _ => unreachable!(),
+    }
+}
+
+/// The report's model on its track cut to four slab panels (19.2 m).
+fn short_report() -> Value {
+    let mut v = read_json("../studies/seed-report/model.json");
+    v["track"]["length"] = json!(19.2);
+    v
+}
+
+/// The short track at 40 m/s, the leading wheel starting 0.5 m ahead of the mesh, cut to the
+/// steps that take it `TRAVEL` metres.
+fn cell(surface: &str, law: &str, rho: f64, vehicle: &str) -> Model {
+    let mut v = short_report();
+    if let Some(irr) = irregularity(surface) {
+        v["track"]["irregularity"] = irr;
+    }
+    v["train"]["speed"] = json!(40.0);
+    v["train"]["contact"] = contact(law);
+    v["train"]["vehicles"] = vehicles(vehicle);
+    v["solver"]["spectral_radius"] = json!(rho);
+    let lead = common::model(v.clone()).train().system().wheel_offset.iter().copied().fold(f64::INFINITY, f64::min);
+    v["train"]["start_position"] = json!(lead - 0.5);
+    let m = ModelParams::from_json_value(&v).unwrap().validate().unwrap();
+    let steps = (TRAVEL / (40.0 * m.solver().dt())).ceil() as usize;
+    m.with_steps_at_most(steps)
+}
+
+fn history(m: &Model, path: SolvePath) -> Result<Vec<(String, &'static str, Vec<f64>)>, SolverError> {
+    simulate_with(m, RunOptions { history: true, path }).map(|o| o.history.expect("history asked for"))
+}
+
+/// Every history column (probe deflection, contact forces, body accelerations) agrees to 1e-8
+/// of the column's largest magnitude. The two paths differ only in the order of floating-point
+/// operations (a banded LDLᵀ with truncated Green's columns at 1e-17 vs a pivoted sparse LU of
+/// the coupled matrix); with cond(K̂) ≈ 1e6 at these time steps, and the Newmark recursion
+/// carrying errors forward without growth (it is unconditionally stable), the differences are
+/// round-off: measured up to 4.4e-10 on the smooth rail and the same order over the
+/// irregularities. 1e-8 leaves a margin of 20 for other matrices and platforms while still
+/// failing on any modelling difference (a dropped convective term moves the contact force by
+/// 1e-3, an ignored 0.5 mm dip by 0.3). Body accelerations are recovered as ẍ = a₀x − h_a,
+/// which cancels about eight digits here (a₀·x ≈ 1e7 m/s² for a suspension deflection of
+/// 0.085 m, ẍ ≈ 0.1 m/s²): the round-off of x appears at ~1e-8–1e-7 of their scale, and as an
+/// absolute floor of ≈ a₀·|x|·ε·√steps ≈ 2e-7 m/s² (a body standing on the rigid rail ahead
+/// of the mesh has only that noise): they are held to 1e-6 of max(scale, 1 m/s²).
+#[allow(clippy::print_stderr)] // the measured differences, shown with --nocapture
+fn assert_paths_agree(m: &Model, what: &str) -> Vec<(String, &'static str, Vec<f64>)> {
+    let fast = history(m, SolvePath::Fast).unwrap();
+    let refr = history(m, SolvePath::Reference).unwrap();
+    assert_eq!(fast.len(), refr.len());
+    let mut worst_of_cell = 0.0f64;
+    for ((name, _, a), (_, _, b)) in fast.iter().zip(&refr) {
+        let accel = name.contains("acceleration");
+        let mut scale = b.iter().fold(0.0f64, |s, v| s.max(v.abs())).max(1e-300);
+        if accel {
+            scale = scale.max(1.0); // the absolute round-off floor above, in m/s² or rad/s²
+        }
+        let worst = a.iter().zip(b).map(|(x, y)| (x - y).abs()).fold(0.0, f64::max) / scale;
+        let tol = if accel { ACCEL_TOL } else { TOL };
+        assert!(worst < tol, "{what}: {name} differs by {worst:e} of its scale");
+        if !accel {
+            worst_of_cell = worst_of_cell.max(worst);
+        }
+    }
+    eprintln!("{what}: agree, deflections and forces within {worst_of_cell:.2e} of their scale");
+    fast
+}
+
+/// The largest difference of the leading wheel's contact force between two runs, relative to
+/// its largest magnitude in `b` [-].
+fn lead_force_difference(a: &[(String, &'static str, Vec<f64>)], b: &[(String, &'static str, Vec<f64>)]) -> f64 {
+    let (fa, fb) = (common::column(a, "wheel_0.contact_force_n"), common::column(b, "wheel_0.contact_force_n"));
+    let scale = fb.iter().fold(0.0f64, |s, v| s.max(v.abs()));
+    fa.iter().zip(fb).map(|(x, y)| (x - y).abs()).fold(0.0, f64::max) / scale
+}
+
+/// The reference path refuses the model before the first step with the capability error
+/// naming the field, and the fast path, which implements it, takes the same model.
+#[allow(clippy::print_stderr)]
+fn assert_refused(m: &Model, what: &str, field: &str) {
+    match history(m, SolvePath::Reference) {
+        Err(SolverError::Unsupported { solver: "reference path", field: f, .. }) if f == field => {}
+        other => panic!("{what}: the reference path must refuse {field}, got {other:?}"),
+    }
+    assert!(history(&m.with_steps_at_most(20), SolvePath::Fast).is_ok(), "{what}: the fast path refused it");
+    eprintln!("{what}: refused by the reference path ({field})");
+}
+
+/// One vehicle's part of the matrix: every surface, contact law and integrator. A cell over
+/// an irregularity must also differ from the smooth rail's (the leading wheel's contact force
+/// by more than 1 % of its largest value: the 0.5 mm dip moves it by tens of per cent, the
+/// random profile by several), so that the matrix cannot pass with the wheels never meeting
+/// the surface.
+fn conformance(vehicle: &str) {
+    for (integrator, rho) in INTEGRATORS {
+        let mut smooth = None;
+        for surface in SURFACES {
+            for law in CONTACTS {
+                let m = cell(surface, law, rho, vehicle);
+                let what = format!("{vehicle}, {surface}, {law} contact, {integrator}");
+                if law != "rigid" {
+                    assert_refused(&m, &what, "train.contact.law");
+                    continue;
+                }
+                let h = assert_paths_agree(&m, &what);
+                match &smooth {
+                    None => smooth = Some(h),
+                    Some(s) => {
+                        let d = lead_force_difference(&h, s);
+                        assert!(d > 0.01, "{what}: the surface moved the contact force by only {d:e}");
+                    }
+                }
+            }
+        }
+    }
+}
+
+#[test]
+fn step_paths_conform_for_a_sprung_mass() {
+    conformance("sprung mass");
+}
+
+#[test]
+fn step_paths_conform_for_a_car() {
+    conformance("car");
+}
+
+#[test]
+fn step_paths_conform_for_a_two_car_consist() {
+    conformance("two-car consist");
+}
+
+/// The report's model (on the short track) over its speed range, with and without the
+/// convective terms, on the smooth rail: 400 steps each, the wheel starting in the
+/// semi-infinite end zone ahead of the mesh (the speeds and the convective switch are not in
+/// the matrix above).
+#[test]
+fn step_paths_agree_over_the_report_speeds() {
+    for speed in [10.0, 37.0, 74.0, 150.0] {
+        for convective in [true, false] {
+            let mut v = short_report();
+            v["train"]["speed"] = json!(speed);
+            v["train"]["start_position"] = json!(-1.0);
+            v["solver"]["convective_terms"] = json!(convective);
+            let m = common::model(v).with_steps_at_most(400);
+            assert_paths_agree(&m, &format!("V = {speed} m/s, convective {convective}"));
+        }
+    }
+}
+
+/// Several vehicles of different kinds, two wheels in one element, wheels entering the mesh
+/// from the semi-infinite end: the coupling terms between wheels and bodies are exercised.
+#[test]
+fn step_paths_agree_with_mixed_vehicles() {
+    let sprung = |offset: f64| {
+        json!({"type": "sprung_mass", "offset": offset, "load": 99939.375, "sprung_mass": 1520.0,
+               "stiffness": 1.18e6, "damping": 3.92e4, "wheel_mass": 1780.0})
+    };
+    let vehicles = json!([
+        sprung(0.0),
+        {"type": "moving_mass", "offset": 0.05, "mass": 900.0},
+        sprung(2.5),
+        {"type": "moving_force", "offset": 3.1, "load": 5.0e4}
+    ]);
+    for rho in [1.0, 0.6] {
+        let mut v = short_report();
+        v["train"]["speed"] = json!(60.0);
+        v["train"]["vehicles"] = vehicles.clone();
+        v["solver"]["spectral_radius"] = json!(rho);
+        let m = common::model(v).with_steps_at_most(600);
+        assert_paths_agree(&m, &format!("four vehicles, spectral radius {rho}"));
+    }
+}
