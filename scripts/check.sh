@@ -10,6 +10,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 cargo fmt --all -- --check
 cargo clippy --release --workspace --all-targets -- -D warnings
+python3 scripts/check_cycles.py crates/*/src
 if [ "${TRACKDYN_SKIP_PYTHON:-0}" != 1 ]; then
     py=target/pyenv/bin/python
     if ! "$py" -c "import jsonschema, duckdb, pandas, polars, pyarrow" 2>/dev/null; then
