@@ -1,16 +1,57 @@
-"""Largest change of the result columns between two runs.parquet tables of one study, run by
-run (matched on run_id): `python3 scripts/compare_tables.py OLD.parquet NEW.parquet [COLUMN...]`
-(default columns: impact_factor, contact_force_increase). Prints, per column, the largest
-|new - old| and the largest |new - old| / |old| with the run where each occurs. Needs pyarrow.
+"""Compare the result columns of two runs.parquet tables of one study, run by run (matched on
+run_id). Needs pyarrow.
+
+    python3 scripts/compare_tables.py OLD.parquet NEW.parquet [COLUMN...]
+        per column, the largest |new - old| and |new - old| / |old| with the run where each
+        occurs (default columns: impact_factor, contact_force_increase)
+    python3 scripts/compare_tables.py --exact OLD.parquet NEW.parquet
+        every column of either table but wall_time_s (a measurement, not a result) compared
+        bit for bit (floats by their IEEE bits, so NaN equals NaN and -0.0 differs from 0.0);
+        prints 'identical' or each differing column with its count of differing runs and the
+        largest change; exits 1 on any difference, on a run present in one table only, or on
+        a column present in one table only
 """
+import struct
 import sys
 
 import pyarrow.parquet as pq
 
+IGNORED = {"wall_time_s"}
 
-def main():
-    old, new = pq.read_table(sys.argv[1]).to_pydict(), pq.read_table(sys.argv[2]).to_pydict()
-    cols = sys.argv[3:] or ["impact_factor", "contact_force_increase"]
+
+def bits(v):
+    return struct.pack("<d", v) if isinstance(v, float) else v
+
+
+def exact(old, new):
+    at_old = {rid: i for i, rid in enumerate(old["run_id"])}
+    at_new = {rid: i for i, rid in enumerate(new["run_id"])}
+    problems = []
+    if at_old.keys() != at_new.keys():
+        only_old, only_new = at_old.keys() - at_new.keys(), at_new.keys() - at_old.keys()
+        problems.append(f"runs only in old: {len(only_old)}, only in new: {len(only_new)}")
+    cols_old, cols_new = set(old) - IGNORED, set(new) - IGNORED
+    for c in sorted(cols_old ^ cols_new):
+        problems.append(f"column {c} only in {'old' if c in cols_old else 'new'}")
+    shared = sorted(at_old.keys() & at_new.keys())
+    for c in sorted(cols_old & cols_new):
+        differing, worst = 0, 0.0
+        for rid in shared:
+            a, b = old[c][at_old[rid]], new[c][at_new[rid]]
+            if bits(a) != bits(b):
+                differing += 1
+                if isinstance(a, float) and isinstance(b, float):
+                    worst = max(worst, abs(b - a))
+        if differing:
+            problems.append(f"column {c}: {differing} of {len(shared)} runs differ, max |change| {worst:.3e}")
+    if problems:
+        print("\n".join(problems))
+        return 1
+    print(f"identical: {len(shared)} runs, {len(cols_old & cols_new)} columns (wall_time_s aside)")
+    return 0
+
+
+def largest_change(old, new, cols):
     at_old = {rid: i for i, rid in enumerate(old["run_id"])}
     for c in cols:
         worst_abs, worst_rel = (0.0, None), (0.0, None)
@@ -24,7 +65,17 @@ def main():
                 worst_rel = max(worst_rel, (d / abs(a), j), key=lambda t: t[0])
         where = lambda t: "" if t[1] is None else f" (train.speed {new['train.speed'][t[1]]})"
         print(f"{c}: max |change| {worst_abs[0]:.3e}{where(worst_abs)}, max relative {worst_rel[0]:.3e}{where(worst_rel)}")
+    return 0
+
+
+def main():
+    args = sys.argv[1:]
+    if args and args[0] == "--exact":
+        old, new = (pq.read_table(p).to_pydict() for p in args[1:3])
+        return exact(old, new)
+    old, new = (pq.read_table(p).to_pydict() for p in args[:2])
+    return largest_change(old, new, args[2:] or ["impact_factor", "contact_force_increase"])
 
 
 if __name__ == "__main__":
-    main()
+    sys.exit(main())
