@@ -1,6 +1,6 @@
 //! End-to-end tests of `trackdyn plot` and `trackdyn plot-history`: the binary is run on small
-//! Parquet fixtures written here (the runs.parquet layout of docs/architecture.md, "Data
-//! flow", and histories through `trackdyn_study::history::write_history`), and its images are
+//! Parquet fixtures written here (the runs.parquet layout that README.md, "Reading the
+//! results", describes, and histories through `trackdyn_study::history::write_history`), and its images are
 //! decoded (PNG) or parsed (SVG).
 //!
 //! Conventions of the figure module the checks rely on (`src/plot/figure.rs`): each series is
@@ -53,7 +53,7 @@ struct Row {
     ok: bool,
 }
 
-/// Write a runs.parquet as `trackdyn run` does (docs/architecture.md, "Data flow"): run_id,
+/// Write a runs.parquet as `trackdyn run` does (README.md, "Reading the results"): run_id,
 /// status, error, swept parameters by dotted path, results; `unit` in every field's metadata; optionally the study
 /// in the key-value metadata. Result values are a made-up smooth function of the inputs; a
 /// failed run has nulls for its results.

@@ -9,28 +9,29 @@
 //! 12 significant digits like every generated sweep value, which also hides any last-bit
 //! difference between platforms' `ln`/`exp`.
 
+use crate::error::{StudyError, invalid};
+use crate::run::MAX_RUNS;
 use crate::spec::LhsSpec;
-use crate::sweep::{MAX_RUNS, StudyError, invalid_at};
 use trackdyn_solver::rng::SplitMix64;
 
 /// Check a Latin-hypercube node at `loc`; its number of runs.
 pub fn check(l: &LhsSpec, loc: &str) -> Result<usize, StudyError> {
     if l.parameters.is_empty() {
-        return Err(invalid_at(format!("{loc}.parameters"), "is empty"));
+        return Err(invalid(format!("{loc}.parameters"), "is empty"));
     }
     if l.num == 0 || l.num as usize > MAX_RUNS {
-        return Err(invalid_at(format!("{loc}.num"), format!("must be from 1 to {MAX_RUNS}, got {}", l.num)));
+        return Err(invalid(format!("{loc}.num"), format!("must be from 1 to {MAX_RUNS}, got {}", l.num)));
     }
     for (i, p) in l.parameters.iter().enumerate() {
         let at = format!("{loc}.parameters[{i}]");
         if !(p.start.is_finite() && p.stop.is_finite() && p.start < p.stop) {
-            return Err(invalid_at(
+            return Err(invalid(
                 at,
                 format!("start and stop must be finite with start < stop, got {} and {}", p.start, p.stop),
             ));
         }
         if p.log && !(p.start > 0.0) {
-            return Err(invalid_at(at, format!("a log range needs start > 0, got {}", p.start)));
+            return Err(invalid(at, format!("a log range needs start > 0, got {}", p.start)));
         }
     }
     Ok(l.num as usize)

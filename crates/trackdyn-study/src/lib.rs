@@ -6,12 +6,16 @@
 //! [`trackdyn_solver`], and its results come back as named columns.
 //!
 //! Data flow: a study file ([`spec::StudySpec`]) is checked and expanded into a
-//! [`sweep::Study`] (runs with stable [`sweep::RunId`]s); [`runner::run_study`] executes the
-//! runs not yet recorded in the output directory ([`outdir::OutDir`]), checkpoints them as part
-//! files and writes `runs.parquet` ([`table`]); [`merge::merge`] combines shard directories;
-//! [`refine::run_refined`] adds the refinement rounds of a study with a `refine` block.
+//! [`sweep::Study`] (runs built by [`run::Run::new`], with stable [`run::RunId`]s);
+//! [`runner::run_study`] executes the runs not yet recorded in the output directory
+//! ([`outdir::OutDir`]), checkpoints them as part files and writes `runs.parquet` ([`table`]);
+//! [`merge::merge`] combines shard directories; [`refine::run_refined`] adds the refinement
+//! rounds of a study with a `refine` block; [`summary`] says what a results table holds.
 //! Every Parquet file is written and read through [`parquet_file`].
 
+pub mod columns;
+mod decimal;
+pub mod error;
 pub mod history;
 pub mod lhs;
 pub mod merge;
@@ -21,16 +25,20 @@ pub mod parquet_file;
 pub mod path;
 pub mod provenance;
 pub mod refine;
+pub mod run;
 pub mod runner;
 pub mod shard;
 pub mod spec;
 pub mod strict_json;
+pub mod summary;
 pub mod sweep;
 pub mod table;
 
+pub use error::StudyError;
 pub use merge::merge;
 pub use refine::run_refined;
+pub use run::RunId;
 pub use runner::{Progress, RunOptions, Summary, run_study};
 pub use shard::Shard;
 pub use spec::StudySpec;
-pub use sweep::{RunId, Study, StudyError};
+pub use sweep::Study;

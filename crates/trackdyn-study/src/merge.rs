@@ -9,10 +9,12 @@
 use std::collections::{BTreeMap, BTreeSet, HashMap};
 use std::path::{Path, PathBuf};
 
+use crate::error::StudyError;
 use crate::outdir::{DirError, Manifest, OutDir, part_metadata, table_metadata};
 use crate::parquet_file::{self, ParquetTable, TableError};
+use crate::run::{Run, RunId};
 use crate::shard::Shard;
-use crate::sweep::{Run, RunId, Study, StudyError};
+use crate::sweep::Study;
 use crate::table::{RunRecord, Status, Store, encode_part, write_runs};
 
 /// Errors of a merge.

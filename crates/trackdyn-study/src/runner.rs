@@ -31,8 +31,9 @@ use trackdyn_solver::lanes::SimdLevel;
 use trackdyn_solver::{Model, Results, simulate};
 
 use crate::outdir::{DirError, OutDir, part_metadata, table_metadata};
+use crate::run::Run;
 use crate::shard::Shard;
-use crate::sweep::{Run, Study};
+use crate::sweep::Study;
 use crate::table::{RunRecord, Status, Store, TableError, encode_part, write_runs};
 
 /// Errors of a batch (not of its runs: those are rows).

@@ -3,7 +3,8 @@
 
 use std::fmt;
 
-use crate::sweep::{RunId, Study};
+use crate::run::RunId;
+use crate::sweep::Study;
 
 /// Shard `k` of `n` (0 <= k < n): the runs whose id is `k` modulo `n`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]

@@ -1,107 +1,22 @@
 //! The validated study (`StudySpec` → [`Study`]): the base model resolved, the sweep checked
-//! and expanded into runs, each with its stable [`RunId`].
+//! and expanded into runs, each built by [`Run::new`] with its stable [`RunId`].
 //!
 //! Expansion order: a grid's first child varies slowest; a zip takes its children's runs
-//! together. A run's id is a hash of its canonical resolved model (the model deserialised into
-//! the typed parameters and serialised back, every default written out), so it does not depend
-//! on key order, on `1` vs `1.0` for a float field, or on the run's position in the sweep:
-//! adding values to a sweep keeps the ids of the runs already there.
+//! together.
 
 use std::collections::HashMap;
-use std::fmt;
 use std::path::Path;
 
 use serde_json::Value;
 use trackdyn_solver::ModelParams;
 
-use crate::model_file::{self, ModelFileError};
+use crate::decimal::{clean, num};
+use crate::error::{StudyError, invalid};
+use crate::model_file;
 use crate::path;
+use crate::refine::spec::Refine;
+use crate::run::{Assignment, MAX_RUNS, Parameter, Run, RunId, canonical_model, describe_assignment, hash_text};
 use crate::spec::{LhsSpec, SpacedSpec, StudySpec, SweepSpec};
-
-/// Most runs one study may expand to.
-pub const MAX_RUNS: usize = 10_000_000;
-
-/// Errors reading, checking or expanding a study.
-#[derive(Debug, thiserror::Error)]
-pub enum StudyError {
-    /// The study or its model file cannot be read or parsed.
-    #[error(transparent)]
-    File(#[from] ModelFileError),
-    /// Something in the study is wrong; `path` locates it in the study file.
-    #[error("{path}: {msg}")]
-    Invalid {
-        /// Where, e.g. `sweep.grid[1].range.step`.
-        path: String,
-        /// What is wrong, with the value.
-        msg: String,
-    },
-}
-
-fn invalid(path: impl Into<String>, msg: impl Into<String>) -> StudyError {
-    StudyError::Invalid { path: path.into(), msg: msg.into() }
-}
-
-/// The stable id of a run: 64 bits of XXH3 over its canonical resolved model, shown as 16 hex
-/// digits.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
-pub struct RunId(pub u64);
-
-impl fmt::Display for RunId {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "{:016x}", self.0)
-    }
-}
-
-impl std::str::FromStr for RunId {
-    type Err = std::num::ParseIntError;
-    fn from_str(s: &str) -> Result<Self, Self::Err> {
-        u64::from_str_radix(s, 16).map(RunId)
-    }
-}
-
-/// Hash of a canonical JSON text.
-pub fn hash_text(s: &str) -> u64 {
-    twox_hash::XxHash3_64::oneshot(s.as_bytes())
-}
-
-/// The canonical form of a model value: typed, every default written out, fields in the
-/// order of the Rust types.
-pub fn canonical_model(v: &Value) -> Result<(ModelParams, Value), trackdyn_solver::SolverError> {
-    let p = ModelParams::from_json_value(v)?;
-    let c = serde_json::to_value(&p).map_err(|e| trackdyn_solver::SolverError::Format(e.to_string()))?;
-    Ok((p, c))
-}
-
-/// The id of a model value.
-pub fn run_id_of(v: &Value) -> Result<RunId, trackdyn_solver::SolverError> {
-    let (_, c) = canonical_model(v)?;
-    Ok(RunId(hash_text(&c.to_string())))
-}
-
-/// One swept parameter.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Parameter {
-    /// Dotted path into the model; also the column name.
-    pub path: String,
-    /// Unit, from the model field's documentation (`m/s`, `N/m`; `1` for dimensionless).
-    pub unit: Option<String>,
-}
-
-/// One expanded run.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Run {
-    /// Position in the expansion.
-    pub index: usize,
-    /// Stable id: the hash of `params` in canonical form.
-    pub id: RunId,
-    /// The canonical value of each swept parameter (same order as [`Study::parameters`]).
-    pub values: Vec<Value>,
-    /// The run's model parameters, parsed once when the study is expanded and used as they are
-    /// for the id, the cost estimate, the run itself and `plan`'s check.
-    pub params: ModelParams,
-    /// 0 for a run of the sweep; k for a run added by round k of `refine`.
-    pub round: u32,
-}
 
 /// A checked, expanded study.
 #[derive(Debug, Clone)]
@@ -117,7 +32,7 @@ pub struct Study {
     /// Hash of the resolved study (name, canonical base model, sweep, outputs, refine).
     pub hash: u64,
     /// The checked `refine` block, if any.
-    pub refine: Option<crate::refine::Refine>,
+    pub refine: Option<Refine>,
 }
 
 impl Study {
@@ -178,29 +93,20 @@ impl Study {
         let mut runs = Vec::with_capacity(assignments.len());
         let mut seen: HashMap<RunId, usize> = HashMap::with_capacity(assignments.len());
         for (index, asg) in assignments.into_iter().enumerate() {
-            let describe = || describe_assignment(&parameters, &asg);
-            let mut v = base.clone();
-            for (pi, val) in &asg {
-                path::set(&mut v, &base, &parameters[*pi].path, val.clone())
-                    .map_err(|e| invalid(format!("run {index} ({})", describe()), e.to_string()))?;
-            }
-            let (params, c) =
-                canonical_model(&v).map_err(|e| invalid(format!("run {index} ({})", describe()), e.to_string()))?;
-            let id = RunId(hash_text(&c.to_string()));
-            if let Some(first) = seen.insert(id, index) {
+            let run = Run::new(&base, &parameters, &asg, index, 0)?;
+            if let Some(first) = seen.insert(run.id, index) {
                 return Err(invalid(
                     "sweep",
                     format!(
                         "runs {first} and {index} resolve to the same model ({}): remove the duplicate value",
-                        describe()
+                        describe_assignment(&parameters, &asg)
                     ),
                 ));
             }
-            let values = parameters.iter().map(|p| path::get(&c, &p.path).cloned().unwrap_or(Value::Null)).collect();
-            runs.push(Run { index, id, values, params, round: 0 });
+            runs.push(run);
         }
         let refine = match &spec.refine {
-            Some(r) => Some(crate::refine::Refine::check(r, &spec, &base, &parameters, &runs)?),
+            Some(r) => Some(Refine::check(r, &spec, &base, &parameters, &runs)?),
             None => None,
         };
         spec.schema = None;
@@ -259,18 +165,6 @@ impl Study {
     pub fn describe(&self, run: &Run) -> String {
         self.parameters.iter().zip(&run.values).map(|(p, v)| format!("{} = {v}", p.path)).collect::<Vec<_>>().join(", ")
     }
-}
-
-/// An invalid-study error at `path` (for the modules that check parts of a study).
-pub(crate) fn invalid_at(path: impl Into<String>, msg: impl Into<String>) -> StudyError {
-    invalid(path, msg)
-}
-
-fn describe_assignment(params: &[Parameter], asg: &[(usize, Value)]) -> String {
-    if asg.is_empty() {
-        return "base model".into();
-    }
-    asg.iter().map(|(i, v)| format!("{} = {v}", params[*i].path)).collect::<Vec<_>>().join(", ")
 }
 
 enum Kind<'a> {
@@ -348,8 +242,6 @@ fn count(n: &SweepSpec, loc: &str) -> Result<usize, StudyError> {
     })
 }
 
-type Assignment = Vec<(usize, Value)>;
-
 fn expand(n: &SweepSpec, loc: &str, base: &Value, params: &mut Vec<Parameter>) -> Result<Vec<Assignment>, StudyError> {
     match kind(n, loc)? {
         Kind::Param(p) => {
@@ -418,19 +310,6 @@ fn expand(n: &SweepSpec, loc: &str, base: &Value, params: &mut Vec<Parameter>) -
             Ok(acc.unwrap_or_default())
         }
     }
-}
-
-/// Round to 12 significant digits, so that generated values carry no floating-point drift
-/// (`0.1 * 3` gives 0.3, a logspace endpoint gives exactly 1e8).
-pub(crate) fn clean(x: f64) -> f64 {
-    if x == 0.0 || !x.is_finite() {
-        return x;
-    }
-    format!("{x:.11e}").parse().unwrap_or(x)
-}
-
-pub(crate) fn num(x: f64) -> Value {
-    serde_json::Number::from_f64(x).map(Value::Number).unwrap_or(Value::Null)
 }
 
 /// The values of a parameter node.
@@ -555,6 +434,7 @@ fn check_outputs(outputs: &[String]) -> Result<(), StudyError> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::run::run_id_of;
     use proptest::prelude::*;
     use serde_json::json;
 

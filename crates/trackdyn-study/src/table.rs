@@ -23,7 +23,8 @@ use serde_json::Value as Json;
 use trackdyn_solver::{Results, Value};
 
 use crate::parquet_file::ParquetTable;
-use crate::sweep::{RunId, Study};
+use crate::run::RunId;
+use crate::sweep::Study;
 
 pub use crate::parquet_file::TableError;
 
@@ -33,6 +34,10 @@ fn fmt_err(path: &Path, e: impl std::fmt::Display) -> TableError {
 
 /// Field metadata key of a column's role.
 pub const ROLE: &str = "trackdyn.role";
+
+/// The `refine_round` column of `runs.parquet`, written for studies with a `refine` block: 0
+/// for a run of the sweep, k for a run added by round k of the refinement.
+pub const ROUND_COLUMN: &str = "refine_round";
 
 /// Type of a result column.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -432,7 +437,7 @@ pub fn write_runs(
     }
     if study.refine.is_some() {
         let rounds: Vec<i64> = runs.iter().map(|&i| i64::from(study.runs[i].round)).collect();
-        let f = field(crate::refine::ROUND_COLUMN, DataType::Int64, false, "run", None);
+        let f = field(ROUND_COLUMN, DataType::Int64, false, "run", None);
         cols.push((f, Arc::new(Int64Array::from(rounds))));
     }
     let mut rc = result_columns(store, &rows);

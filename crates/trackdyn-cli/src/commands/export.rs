@@ -7,7 +7,7 @@ use std::process::ExitCode;
 use anyhow::{Context, bail};
 
 use crate::commands::summary::table_path;
-use crate::plot::table::{Table, Values};
+use trackdyn_study::columns::{Table, Values};
 
 /// Write DIR/runs.parquet (or any trackdyn Parquet file) as CSV: a header of the column names,
 /// one line per row, numbers in the shortest form that reads back to the same value, empty

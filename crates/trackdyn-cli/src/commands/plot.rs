@@ -8,9 +8,9 @@ use anyhow::bail;
 use trackdyn_solver::resonance::Resonance;
 
 use crate::plot::figure::{self, Figure, LegendPosition, Panel, Series};
-use crate::plot::table::{Column, Table};
 use crate::plot::units::{Shown, Units, bare_name};
 use crate::plot::{axis_label, group_by_unit, panel_label, parse_size, resonance, short_number};
+use trackdyn_study::columns::{Column, Table};
 
 /// Plot result columns of a study against a parameter, to PNG or SVG.
 ///
@@ -195,7 +195,7 @@ fn build_panels(inputs: &[Input], a: &Args) -> anyhow::Result<Built> {
     let first = &inputs[0].table;
     let x_unit = first.column(&a.x)?.unit.clone();
     let x_shown = a.units.show(&a.x, &x_unit);
-    let y_cols: Vec<&Column> = a.ys.iter().map(|y| first.column(y)).collect::<anyhow::Result<_>>()?;
+    let y_cols: Vec<&Column> = a.ys.iter().map(|y| first.column(y)).collect::<Result<_, _>>()?;
     let mut panels = Vec::new();
     let mut first_series = Vec::new();
     let mut dropped = 0usize;

@@ -7,9 +7,9 @@ use std::process::ExitCode;
 use anyhow::bail;
 
 use crate::plot::figure::{self, Band, Figure, LegendPosition, Panel, Series};
-use crate::plot::table::{Column, Table, format_number};
 use crate::plot::units::{Units, bare_name};
 use crate::plot::{axis_label, group_by_unit, parse_size, quantity};
+use trackdyn_study::columns::{Column, Table, format_number};
 
 /// Columns of a history file that are axes, not histories.
 const AXES: [&str; 2] = ["time_s", "front_position_m"];
@@ -99,7 +99,7 @@ pub fn run(a: Args) -> anyhow::Result<ExitCode> {
     let ys: Vec<&Column> = if a.ys.is_empty() {
         table.columns.iter().filter(|c| c.is_numeric() && !AXES.contains(&c.name.as_str()) && c.name != a.x).collect()
     } else {
-        a.ys.iter().map(|y| table.numeric_column(y)).collect::<anyhow::Result<_>>()?
+        a.ys.iter().map(|y| table.numeric_column(y)).collect::<Result<_, _>>()?
     };
     if ys.is_empty() {
         bail!("{} holds no history besides the axes {}", a.input.display(), AXES.join(", "));

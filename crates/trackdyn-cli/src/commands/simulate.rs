@@ -31,7 +31,7 @@ pub fn run(a: Args) -> anyhow::Result<ExitCode> {
     let model = model_file::load_model(&a.file, &a.sets)?;
     let mut given = model_file::model_value(&a.file)?;
     model_file::apply_overrides(&mut given, &a.sets)?;
-    let run_id = trackdyn_study::sweep::run_id_of(&given)?;
+    let run_id = trackdyn_study::run::run_id_of(&given)?;
     let mut parameters = serde_json::Map::new();
     for s in &a.sets {
         if let Some((p, v)) = s.split_once('=') {

@@ -27,8 +27,8 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
-use super::table::format_number;
 use super::{decimate, font};
+use trackdyn_study::columns::format_number;
 
 /// Series with at most this many points get a dot at each point, so that a few samples do not
 /// read as a curve.

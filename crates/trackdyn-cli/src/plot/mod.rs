@@ -1,7 +1,7 @@
 //! Plots of trackdyn's Parquet outputs: `trackdyn plot` (results against a swept parameter)
 //! and `trackdyn plot-history` (a run's time histories).
 //!
-//! Data flow: [`table::Table`] reads a Parquet file (columns, units, key-value metadata); the
+//! Data flow: [`trackdyn_study::columns::Table`] reads a Parquet file (columns, units, key-value metadata); the
 //! command picks columns and builds a [`figure::Figure`] (panels of series, markers such as
 //! the [`resonance`] speeds); [`figure::render`] draws it with plotters into PNG or SVG with
 //! the embedded [`font`]. Nothing here touches the solver's internals.
@@ -10,7 +10,6 @@ pub mod decimate;
 pub mod figure;
 pub mod font;
 pub mod resonance;
-pub mod table;
 pub mod units;
 
 /// An axis label: the column name and its unit in brackets, `[-]` for dimensionless (`1`).

@@ -21,8 +21,8 @@ use trackdyn_solver::resonance::Resonance;
 use trackdyn_study::model_file;
 
 use super::figure::Marker;
-use super::table::format_number;
 use super::units::Shown;
+use trackdyn_study::columns::format_number;
 
 /// Metadata keys searched for the model, in order.
 pub const METADATA_KEYS: [&str; 2] = ["trackdyn.study", "trackdyn.model"];
@@ -107,7 +107,9 @@ mod tests {
         let r = estimate(&model, &[]).unwrap().unwrap();
         let m = markers(&[(None, r.clone())], &Shown { factor: 1.0, unit: "m/s".into() });
         let xs: Vec<f64> = m.iter().map(|m| (m.x * 100.0).round() / 100.0).collect();
-        // The report's eq. 5–7 values (docs/architecture.md, "Loaded-track resonance"): 37.17, 74.33, 111.50 m/s.
+        // The report's eq. 5–7 values (the loaded-track frequency met by the pad-passing frequency
+        // V/L_spr at the effective spacings n·L_spr, as `trackdyn resonance` gives them): 37.17,
+        // 74.33, 111.50 m/s.
         assert_eq!(xs, [37.17, 74.33, 111.5]);
         assert_eq!(m[0].label, "n=1: 37.2 m/s");
         // In km/h (1 m/s = 3.6 km/h): 37.17 m/s is 133.8 km/h.

@@ -1,4 +1,5 @@
-//! A Parquet file read whole into named columns with their units: the input of the plots.
+//! A Parquet file read whole into named columns with their units: the input of the plots, the
+//! export and the [`crate::summary`].
 //!
 //! Both `runs.parquet` (one row per run) and a history file (one row per time step) are read
 //! the same way. Numeric columns of any width become `f64`, text and booleans keep their kind;
@@ -8,11 +9,39 @@
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
-use anyhow::bail;
 use arrow_array::cast::AsArray;
 use arrow_array::types::{Float32Type, Float64Type, Int32Type, Int64Type, UInt32Type, UInt64Type};
 use arrow_array::{Array, ArrayRef};
 use arrow_schema::DataType;
+
+use crate::parquet_file::{self, TableError};
+
+/// A column asked for that the table does not have, or not as numbers.
+#[derive(Debug, thiserror::Error)]
+pub enum ColumnError {
+    /// No column of that name.
+    #[error("{file} has no column `{name}`{hint}; available columns: {available}")]
+    Missing {
+        /// The table file.
+        file: String,
+        /// The name asked for.
+        name: String,
+        /// ` (did you mean `x`?)`, or empty.
+        hint: String,
+        /// The column names there are, comma-separated.
+        available: String,
+    },
+    /// The column holds text.
+    #[error("column `{name}` of {file} holds text, not numbers; numeric columns: {numeric}")]
+    NotNumeric {
+        /// The name asked for.
+        name: String,
+        /// The table file.
+        file: String,
+        /// The numeric column names, comma-separated.
+        numeric: String,
+    },
+}
 
 /// The values of one column.
 #[derive(Debug, Clone, PartialEq)]
@@ -79,8 +108,8 @@ pub struct Table {
 
 impl Table {
     /// Read the whole file (through the study crate's shared Parquet reader).
-    pub fn read(path: &Path) -> anyhow::Result<Table> {
-        let t = trackdyn_study::parquet_file::read(path)?;
+    pub fn read(path: &Path) -> Result<Table, TableError> {
+        let t = parquet_file::read(path)?;
         let mut columns: Vec<Column> = t
             .schema
             .fields()
@@ -101,28 +130,33 @@ impl Table {
     }
 
     /// The column `name`, or an error that lists the columns there are.
-    pub fn column(&self, name: &str) -> anyhow::Result<&Column> {
+    pub fn column(&self, name: &str) -> Result<&Column, ColumnError> {
         if let Some(c) = self.columns.iter().find(|c| c.name == name) {
             return Ok(c);
         }
         let names: Vec<&str> = self.columns.iter().map(|c| c.name.as_str()).collect();
-        let hint = match trackdyn_study::path::nearest(name, &names).first() {
+        let hint = match crate::path::nearest(name, &names).first() {
             Some(n) => format!(" (did you mean `{n}`?)"),
             None => String::new(),
         };
-        bail!("{} has no column `{name}`{hint}; available columns: {}", self.path.display(), names.join(", "))
+        Err(ColumnError::Missing {
+            file: self.path.display().to_string(),
+            name: name.to_string(),
+            hint,
+            available: names.join(", "),
+        })
     }
 
     /// The column `name`, which must be numeric (an axis).
-    pub fn numeric_column(&self, name: &str) -> anyhow::Result<&Column> {
+    pub fn numeric_column(&self, name: &str) -> Result<&Column, ColumnError> {
         let c = self.column(name)?;
         if !c.is_numeric() {
             let numeric: Vec<&str> = self.columns.iter().filter(|c| c.is_numeric()).map(|c| c.name.as_str()).collect();
-            bail!(
-                "column `{name}` of {} holds text, not numbers; numeric columns: {}",
-                self.path.display(),
-                numeric.join(", ")
-            );
+            return Err(ColumnError::NotNumeric {
+                name: name.to_string(),
+                file: self.path.display().to_string(),
+                numeric: numeric.join(", "),
+            });
         }
         Ok(c)
     }
