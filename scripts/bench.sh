@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
-# Performance table of issue 5 (docs/performance.md): µs per time step of the fast and the
+# The performance tables of docs/performance.md: µs per time step of the fast and the
 # reference path, scaling with track length and wheel count, the lane kernels and runs stepped
-# in groups (issue 13), the report's 141-run sweep on 1 and 2 threads (wall and CPU time, peak
+# in lane groups, the report's 141-run sweep on 1 and 2 threads (wall and CPU time, peak
 # memory), the peak memory of a 10,000-run study, and with BASELINE=OLD_TRACKDYN the change of
 # the sweep's table against an older build. Each figure is the median of several runs. Run it
 # on a quiet machine: `[BASELINE=path] bash scripts/bench.sh [REPEATS]`.
@@ -14,12 +14,12 @@ echo "machine: $(nproc) cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -
 echo
 target/release/examples/bench studies/seed-report/model.json "$repeats"
 echo
-# Lanes kernels (issue 13): µs per substitution and per M product per right-hand side, scalar
+# Lanes kernels: µs per substitution and per M product per right-hand side, scalar
 # against W = 1, 2, 4, 8 lanes (SIMD level chosen at run time), and 8 lanes at each level.
 cargo build --release -q -p trackdyn-solver --example bench_lanes
 target/release/examples/bench_lanes studies/seed-report/model.json "$repeats"
 echo
-# Lanes in the runner (issue 13): µs per run-step, amortised, of W = 1, 2, 4, 8 runs of the
+# Lanes in the runner: µs per run-step, amortised, of W = 1, 2, 4, 8 runs of the
 # report model (10 to 17 m/s: one operator) as one group against the same runs one by one.
 cargo build --release -q -p trackdyn-solver --example bench_group
 target/release/examples/bench_group studies/seed-report/model.json "$repeats" 8000
