@@ -123,7 +123,7 @@ fn operator_classes_are_exact() {
     assert!(!same_operator(&m, &ms[0]) && operator_key(&m) != key[0]);
 }
 
-/// A run's outcome is bit for bit the same alone (`simulate::run`), in a group of one, and in
+/// A run's outcome is bit for bit the same alone (`simulate`), in a group of one, and in
 /// groups of every shape: all runs together (two operators, split inside), in reverse order,
 /// and three at a time in a rotated order (so each run meets different batch-mates, lanes
 /// retire at different steps, and the failing run retires at the start).
