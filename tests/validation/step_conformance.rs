@@ -99,7 +99,10 @@ fn cell(surface: &str, law: &str, rho: f64, vehicle: &str) -> Model {
     m.with_steps_at_most(steps)
 }
 
-fn history(m: &Model, path: SolvePath) -> Result<Vec<(String, &'static str, Vec<f64>)>, SolverError> {
+/// A run's time histories: (name, unit, samples) per column.
+type Histories = Vec<(String, &'static str, Vec<f64>)>;
+
+fn history(m: &Model, path: SolvePath) -> Result<Histories, SolverError> {
     simulate_with(m, RunOptions { history: true, path }).map(|o| o.history.expect("history asked for"))
 }
 
@@ -117,7 +120,7 @@ fn history(m: &Model, path: SolvePath) -> Result<Vec<(String, &'static str, Vec<
 /// absolute floor of ≈ a₀·|x|·ε·√steps ≈ 2e-7 m/s² (a body standing on the rigid rail ahead
 /// of the mesh has only that noise): they are held to 1e-6 of max(scale, 1 m/s²).
 #[allow(clippy::print_stderr)] // the measured differences, shown with --nocapture
-fn assert_paths_agree(m: &Model, what: &str) -> Vec<(String, &'static str, Vec<f64>)> {
+fn assert_paths_agree(m: &Model, what: &str) -> Histories {
     let fast = history(m, SolvePath::Fast).unwrap();
     let refr = history(m, SolvePath::Reference).unwrap();
     assert_eq!(fast.len(), refr.len());
@@ -141,7 +144,7 @@ fn assert_paths_agree(m: &Model, what: &str) -> Vec<(String, &'static str, Vec<f
 
 /// The largest difference of the leading wheel's contact force between two runs, relative to
 /// its largest magnitude in `b` [-].
-fn lead_force_difference(a: &[(String, &'static str, Vec<f64>)], b: &[(String, &'static str, Vec<f64>)]) -> f64 {
+fn lead_force_difference(a: &Histories, b: &Histories) -> f64 {
     let (fa, fb) = (common::column(a, "wheel_0.contact_force_n"), common::column(b, "wheel_0.contact_force_n"));
     let scale = fb.iter().fold(0.0f64, |s, v| s.max(v.abs()));
     fa.iter().zip(fb).map(|(x, y)| (x - y).abs()).fold(0.0, f64::max) / scale
