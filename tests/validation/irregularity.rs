@@ -9,8 +9,14 @@ use serde_json::json;
 use trackdyn_solver::irregularity::Irregularity;
 use trackdyn_solver::params::IrregularityParams;
 
+/// The parameters of `v`, a profile file loaded into them as the study layer does (the
+/// solver reads no files).
 fn params(v: serde_json::Value) -> IrregularityParams {
-    serde_json::from_value(v).expect("irregularity parses")
+    let mut p = serde_json::from_value(v).expect("irregularity parses");
+    if let IrregularityParams::Profile { file, points } = &mut p {
+        *points = Some(trackdyn_study::profile::read_profile(file));
+    }
+    p
 }
 
 fn build(v: serde_json::Value, track_length: f64) -> Irregularity {
@@ -284,6 +290,42 @@ fn random_profile_interpolation_is_c2_and_follows_the_harmonic_sum() {
     assert_eq!(irr.at(60.1), Default::default());
     assert_eq!(irr.shortest_wavelength(), Some(1.0));
     assert!(irr.has_curvature());
+}
+
+/// At the middle of every grid cell (t = 1/2, where the quintic's interior coefficients
+/// weigh most) the interpolant follows the harmonic sum: r within 1e-6 of max |r|, r′ within
+/// 1e-4 of max |r′| and r″ within 1e-2 of max |r″| (the Hermite error bounds of the test
+/// above, with margin); and a profile file at the middle of each of its cells is the mean of
+/// the cell's two points, with the cell's slope.
+#[test]
+fn interpolation_at_mid_cell_follows_the_definition() {
+    let irr = random("fra_class_4", 1.0, 30.0, 11, 40.0, 6.0);
+    let h = irr.grid_step().unwrap();
+    let nodes = (40.0 / h).round() as usize;
+    let (mut err, mut scale) = ([0.0_f64; 3], [0.0_f64; 3]);
+    for i in 0..nodes {
+        let x = (i as f64 + 0.5) * h;
+        let (s, e) = (irr.at(x), irr.at_exact(x));
+        for (j, (u, v)) in [(s.r, e.r), (s.r1, e.r1), (s.r2, e.r2)].into_iter().enumerate() {
+            err[j] = err[j].max((u - v).abs());
+            scale[j] = scale[j].max(v.abs());
+        }
+    }
+    for (j, tol) in [1e-6, 1e-4, 1e-2].into_iter().enumerate() {
+        assert!(err[j] < tol * scale[j], "derivative {j} at mid-cell: error {:e} vs scale {:e}", err[j], scale[j]);
+    }
+    let d = tempfile::tempdir().unwrap();
+    let pts = [(0.0, 0.0), (1.0, 2e-3), (1.5, -1e-3), (3.0, 4e-3), (3.2, 0.0)];
+    let text: String =
+        std::iter::once("x_m,z_m\n".to_string()).chain(pts.iter().map(|(x, z)| format!("{x},{z}\n"))).collect();
+    let f = csv(d.path(), "mid.csv", &text);
+    let prof = build(json!({"kind": "profile", "file": f}), 10.0);
+    for w in pts.windows(2) {
+        let ((x0, z0), (x1, z1)) = (w[0], w[1]);
+        let s = prof.at(0.5 * (x0 + x1));
+        assert!((s.r - 0.5 * (z0 + z1)).abs() < 1e-15, "mid of [{x0}, {x1}]: {s:?}");
+        assert!((s.r1 - (z1 - z0) / (x1 - x0)).abs() < 1e-12, "slope of [{x0}, {x1}]: {s:?}");
+    }
 }
 
 #[test]

@@ -59,3 +59,37 @@ fn automatic_time_step_converged_to_one_percent() {
         );
     }
 }
+
+/// The automatic step of a contact spring on a rail resting on the foundation alone (no pads,
+/// no slab), against the contact frequency computed here: the wheel mass m_w on the spring
+/// k_H against the rail's participating mass m_tr = 3m·(EI/k_tr)^⅓ with
+/// k_tr = 2·(4·EI·k_f³)^¼ (docs/contact.md; the two masses in series),
+/// f_c = √(k_H·(1/m_w + 1/m_tr))/2π, which is the highest frequency of this model (the
+/// loaded-track frequency √(k_tr/(m_tr + m_w))/2π is far lower, no pads pass). The step is
+/// 1/(80·f_c) rounded down onto the grid 2^(−k/16) s, so it lies within a factor 2^(1/16) below
+/// it: forgetting the rail mass (f_c 5 times lower) or dividing by π (twice higher) is far
+/// outside.
+#[test]
+fn contact_step_on_a_foundation_track_resolves_wheel_against_rail_mass() {
+    let (ei, m, k_f, k_h, m_w) = (1.26e7, 60.0, 1.0e8, 1.0e9, 1780.0);
+    let v = serde_json::json!({
+        "track": {"length": 30.0, "rail": {"bending_stiffness": ei, "mass_per_length": m},
+                  "foundation": {"stiffness": k_f, "damping": 0.0}},
+        "train": {"speed": 10.0, "contact": {"law": "linear", "stiffness": k_h, "separation": false},
+                  "vehicles": [{"type": "sprung_mass", "load": 99939.375, "sprung_mass": 1520.0,
+                                "stiffness": 1.18e6, "damping": 3.92e4, "wheel_mass": m_w}]},
+        "solver": {"steps_per_period": 80.0, "steps_per_element": 4.0}
+    });
+    let model = ModelParams::from_json_value(&v).unwrap().validate().unwrap();
+    let k_tr = 2.0 * (4.0 * ei * k_f.powi(3)).powf(0.25);
+    let m_tr = 3.0 * m * (ei / k_tr).cbrt();
+    let f_c = (k_h * (1.0 / m_w + 1.0 / m_tr)).sqrt() / (2.0 * std::f64::consts::PI);
+    let f_loaded = (k_tr / (m_tr + m_w)).sqrt() / (2.0 * std::f64::consts::PI);
+    assert!(f_c > 4.0 * f_loaded, "the contact frequency {f_c} Hz is the highest ({f_loaded} Hz loaded)");
+    let want = 1.0 / (80.0 * f_c);
+    let dt = model.solver().dt();
+    assert!(
+        dt <= want * (1.0 + 1e-12) && dt > want * 2f64.powf(-1.0 / 16.0) * (1.0 - 1e-12),
+        "dt {dt:e} for 1/(80 f_c) = {want:e} (f_c = {f_c:.1} Hz)"
+    );
+}

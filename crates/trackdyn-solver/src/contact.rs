@@ -21,6 +21,16 @@ use crate::params::{ContactParams, Tread};
 /// 0.4–0.55 m; outside this range the fit is not a model of anything).
 pub const WHEEL_RADIUS_RANGE: (f64, f64) = (0.2, 1.0);
 
+/// Softest linear contact spring accepted [N/m]: 1 cm of compression under a 100 kN wheel
+/// load, a hundred times softer than the linearised Hertz contact of a real wheel (about
+/// 1.5e9 N/m, docs/contact.md). Softer is not a contact: 1e-3 N/m compressed by 1.3e8 m.
+pub const MIN_LINEAR_STIFFNESS: f64 = 1.0e7;
+
+/// Smallest Hertz coefficient accepted [N/m^1.5]: 1 cm of compression under a 100 kN wheel
+/// load, where a real wheel's C_H (6e10 to 1.2e11 N/m^1.5 over the radii of the G(R) fit)
+/// gives 0.05 mm.
+pub const MIN_HERTZ_COEFFICIENT: f64 = 1.0e8;
+
 /// A validated contact law.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum ContactLaw {
@@ -115,14 +125,18 @@ impl ContactParams {
     pub(crate) fn validate(&self, ck: &mut Checker, path: &str) -> ContactLaw {
         let p = |f: &str| format!("{path}.{f}");
         match *self {
-            ContactParams::Rigid => ContactLaw::Rigid,
+            ContactParams::Rigid {} => ContactLaw::Rigid,
             ContactParams::Linear { stiffness, separation } => {
-                ck.positive(&p("stiffness"), stiffness);
+                at_least(ck, &p("stiffness"), stiffness, MIN_LINEAR_STIFFNESS, "N/m");
                 ContactLaw::Linear { stiffness, separation }
             }
             ContactParams::Hertz { coefficient, wheel_radius, tread } => match (coefficient, wheel_radius) {
                 (Some(c), None) => {
-                    ck.positive(&p("coefficient"), c);
+                    at_least(ck, &p("coefficient"), c, MIN_HERTZ_COEFFICIENT, "N/m^1.5");
+                    if tread != Tread::default() {
+                        let c = "applies only with wheel_radius (a coefficient given is used as it is): leave it out";
+                        ck.push(&p("tread"), c, "`worn`");
+                    }
                     ContactLaw::Hertz { coefficient: c }
                 }
                 (None, Some(r)) => {
@@ -142,6 +156,14 @@ impl ContactParams {
                 }
             },
         }
+    }
+}
+
+/// `value` must be finite and at least `min` [`unit`]: softer is no contact spring.
+fn at_least(ck: &mut Checker, path: &str, value: f64, min: f64, unit: &str) {
+    if !(value.is_finite() && value >= min) {
+        let c = format!("must be a finite number >= {min:e} {unit} (1 cm of compression under a 100 kN wheel)");
+        ck.push(path, &c, value);
     }
 }
 
@@ -183,6 +205,39 @@ mod tests {
         assert!(hertz_coefficient(0.43, Tread::Worn) > c, "a worn tread conforms better: stiffer");
     }
 
+    /// Each tread's G(R) of Jenkins et al. (1974) at three radii: C_H = G^(-3/2) with
+    /// G = 4.57e-8·R^(-0.149) (conical) and 3.86e-8·R^(-0.115) (worn), evaluated from the
+    /// published formula outside this code (Python, double precision) and written here to
+    /// seven digits; a mistyped constant of either tread moves C_H by far more than 1e-6.
+    #[test]
+    fn each_tread_matches_the_published_formula_at_several_radii() {
+        let cases = [
+            (Tread::Conical, 0.30, 7.821000e10),
+            (Tread::Conical, 0.43, 8.476292e10),
+            (Tread::Conical, 0.60, 9.131508e10),
+            (Tread::Worn, 0.30, 1.071328e11),
+            (Tread::Worn, 0.43, 1.139967e11),
+            (Tread::Worn, 0.60, 1.207397e11),
+        ];
+        for (tread, r, want) in cases {
+            let c = hertz_coefficient(r, tread);
+            assert!((c / want - 1.0).abs() < 1e-6, "{tread:?} at R = {r} m: {c:e}, want {want:e}");
+        }
+    }
+
+    /// The linear law's static compression is the load over the stiffness, positive for a
+    /// wheel pressing on the rail (δ > 0 is compression), and the force at it is the load.
+    #[test]
+    fn linear_static_compression_is_load_over_stiffness() {
+        for separation in [false, true] {
+            let law = ContactLaw::Linear { stiffness: 2.0e9, separation };
+            let d = law.compression(1.0e5);
+            assert_eq!(d, 5.0e-5, "separation {separation}");
+            assert_eq!(law.force(d), (1.0e5, 2.0e9));
+            assert_eq!(law.stiffness_at(1.0e5), 2.0e9);
+        }
+    }
+
     #[test]
     fn bad_laws_name_the_field() {
         let mut ck = Checker::default();
@@ -191,8 +246,18 @@ mod tests {
             .validate(&mut ck, "train.contact");
         ContactParams::Hertz { coefficient: None, wheel_radius: None, tread: Tread::Conical }
             .validate(&mut ck, "train.contact");
+        // Absurdly soft springs: not a contact (1e-3 N/m compressed by 1.3e8 m).
+        ContactParams::Linear { stiffness: 1e-3, separation: true }.validate(&mut ck, "train.a");
+        ContactParams::Hertz { coefficient: Some(1e-300), wheel_radius: None, tread: Tread::Conical }
+            .validate(&mut ck, "train.b");
+        // A tread with a coefficient would change nothing.
+        ContactParams::Hertz { coefficient: Some(8e10), wheel_radius: None, tread: Tread::Worn }
+            .validate(&mut ck, "train.c");
         let e = ck.finish().unwrap_err().to_string();
-        assert!(e.contains("train.contact.stiffness: must be a finite number > 0, got -1"), "{e}");
+        assert!(e.contains("train.contact.stiffness: must be a finite number >= 1e7 N/m"), "{e}");
+        assert!(e.contains("train.a.stiffness: must be a finite number >= 1e7 N/m") && e.contains("got 0.001"), "{e}");
+        assert!(e.contains("train.b.coefficient: must be a finite number >= 1e8 N/m^1.5"), "{e}");
+        assert!(e.contains("train.c.tread: applies only with wheel_radius"), "{e}");
         assert!(e.contains("train.contact.wheel_radius: must be a number in [0.2, 1] m, got 5"), "{e}");
         assert!(e.contains("train.contact: a hertz law needs coefficient"), "{e}");
     }

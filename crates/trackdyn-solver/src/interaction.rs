@@ -290,7 +290,7 @@ impl FastStep<'_> {
         }
         if ns > 0 {
             let lu = DenseLu::new(ns, std::mem::take(&mut self.mat))
-                .map_err(|_| SolverError::Singular("the coupled vehicle–track system is singular".into()))?;
+                .map_err(|_| SolverError::Singular("the coupled vehicle–track system is singular: a stiffness or mass out of range (train.contact.stiffness or train.contact.coefficient, the vehicles' stiffness and mass fields under train.vehicles)".into()))?;
             lu.solve(&mut self.rhs);
         }
         Ok(())

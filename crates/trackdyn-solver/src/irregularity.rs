@@ -28,6 +28,20 @@ pub const DEFAULT_COMPONENTS: u32 = 1000;
 pub const CELLS_PER_WAVELENGTH: f64 = 16.0;
 /// Most grid nodes a random profile may need (track.length·16/λ_min).
 pub const MAX_GRID_NODES: f64 = 4.0e6;
+/// Most harmonics of a random profile (24 bytes each): far more than a PSD needs to be
+/// reproduced (the default 1000 matches the shipped spectra's variance to a few per cent).
+pub const MAX_COMPONENTS: u32 = 100_000;
+/// Most harmonic evaluations (components × grid nodes) drawing a random profile may take:
+/// some seconds of one core.
+pub const MAX_HARMONIC_WORK: f64 = 2.0e9;
+/// Largest irregularity accepted [m], |r| of a dip, of a profile file's points and of a
+/// random profile: 5 cm, beyond the deviations from the nominal level that track geometry
+/// standards tolerate on a line in service (tens of millimetres at the lowest speeds), and
+/// a hundred times the rail deflections the linear model is made for. A dip of 1e300 m or
+/// 1 km is not a rail.
+pub const MAX_IRREGULARITY: f64 = 0.05;
+/// Most points a profile file may hold.
+pub const MAX_PROFILE_POINTS: usize = 1_000_000;
 
 /// r [m], dr/dx [-] and d²r/dx² [1/m] at one position.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -228,8 +242,8 @@ const GAUSS6: [(f64, f64); 6] = [
 ];
 
 impl Irregularity {
-    /// Validate `p` for a track of length `track_length` [m] (reading a profile file) with
-    /// the field paths under `track.irregularity`.
+    /// Validate `p` for a track of length `track_length` [m] (a profile file's points loaded
+    /// into it) with the field paths under `track.irregularity`.
     pub fn new(p: &IrregularityParams, track_length: f64) -> Result<Irregularity, SolverError> {
         let mut ck = Checker::default();
         ck.positive("track.length", track_length);
@@ -250,13 +264,39 @@ impl Irregularity {
         let kind = match p {
             IrregularityParams::CosineDip { depth, length, centre } => {
                 ck.positive(&at("depth"), *depth);
+                if *depth > MAX_IRREGULARITY {
+                    ck.push(
+                        &at("depth"),
+                        &format!("must be at most {MAX_IRREGULARITY} m (docs/irregularity.md)"),
+                        depth,
+                    );
+                }
                 ck.positive(&at("length"), *length);
                 ck.finite(&at("centre"), *centre);
                 Kind::CosineDip { depth: *depth, length: *length, centre: *centre }
             }
-            IrregularityParams::Profile { file } => {
-                let (x, z) = read_profile(file, &at("file"), ck)?;
-                Kind::Profile { x, z }
+            IrregularityParams::Profile { file, points } => {
+                let quoted = format!("\"{file}\"");
+                let p = match points {
+                    Some(Ok(p)) => p,
+                    Some(Err((c, v))) => {
+                        ck.push(&at("file"), &format!("{quoted}: {c}"), v);
+                        return None;
+                    }
+                    None => {
+                        let c = "was not loaded: the solver reads no files, the model's reader loads them";
+                        ck.push(&at("file"), c, quoted);
+                        return None;
+                    }
+                };
+                if let Some(z) = p.z.iter().find(|z| z.abs() > MAX_IRREGULARITY) {
+                    let c = format!(
+                        "{quoted}: z_m must be at most {MAX_IRREGULARITY} m in magnitude (docs/irregularity.md)"
+                    );
+                    ck.push(&at("file"), &c, z);
+                    return None;
+                }
+                Kind::Profile { x: p.x.clone(), z: p.z.clone() }
             }
             IrregularityParams::Random { spectrum, wavelength_min, wavelength_max, seed, components, ramp_length } => {
                 let (l1, l2) = (*wavelength_min, *wavelength_max);
@@ -270,8 +310,8 @@ impl Irregularity {
                     );
                 }
                 let n = components.unwrap_or(DEFAULT_COMPONENTS);
-                if n == 0 {
-                    ck.push(&at("components"), "must be an integer >= 1", 0);
+                if !(1..=MAX_COMPONENTS).contains(&n) {
+                    ck.push(&at("components"), &format!("must be an integer in [1, {MAX_COMPONENTS}]"), n);
                 }
                 let ramp = ramp_length.unwrap_or((0.25 * track_length).min(l2));
                 if !(ramp.is_finite() && ramp > 0.0 && ramp <= 0.5 * track_length) {
@@ -288,10 +328,30 @@ impl Irregularity {
                     );
                     ck.push(&at("wavelength_min"), &c, compact(l1));
                 }
+                let work = f64::from(n) * nodes;
+                if ck.count() == before && work > MAX_HARMONIC_WORK {
+                    let c = format!(
+                        "times the {} grid nodes of track.length/wavelength_min gives {} harmonic evaluations (at most {})",
+                        compact(nodes.ceil()),
+                        compact(work.ceil()),
+                        compact(MAX_HARMONIC_WORK)
+                    );
+                    ck.push(&at("components"), &c, n);
+                }
                 if ck.count() > before || !(track_length.is_finite() && track_length > 0.0) {
                     return None;
                 }
-                Kind::Random(Box::new(RandomProfile::draw(*spectrum, (l1, l2), *seed, n, ramp, track_length)))
+                let p = RandomProfile::draw(*spectrum, (l1, l2), *seed, n, ramp, track_length);
+                let peak = p.nodes.iter().map(|s| s.r.abs()).fold(0.0, f64::max);
+                if !(peak <= MAX_IRREGULARITY) {
+                    let c = format!(
+                        "gives a profile reaching {} m, beyond {MAX_IRREGULARITY} m (docs/irregularity.md): shorten the band",
+                        compact(peak)
+                    );
+                    ck.push(&at("wavelength_max"), &c, compact(l2));
+                    return None;
+                }
+                Kind::Random(Box::new(p))
             }
         };
         (ck.count() == before).then_some(Irregularity { kind })
@@ -341,6 +401,17 @@ impl Irregularity {
         }
     }
 
+    /// The field under `track.irregularity` that sets [`Irregularity::shortest_wavelength`]:
+    /// the dip's `length`, the profile's `file` (its point spacing), the random profile's
+    /// `wavelength_min`.
+    pub fn wavelength_field(&self) -> &'static str {
+        match &self.kind {
+            Kind::CosineDip { .. } => "length",
+            Kind::Profile { .. } => "file",
+            Kind::Random(_) => "wavelength_min",
+        }
+    }
+
     /// Whether r″ is a function (bounded): false for a linearly interpolated profile file,
     /// whose r″ is a train of impulses at its points. The cosine dip's r″ is bounded but
     /// jumps at the dip's ends.
@@ -384,28 +455,10 @@ impl Irregularity {
     }
 }
 
-/// Read a profile CSV: header `x_m,z_m`, then one `x,z` pair per line (blank lines and lines
-/// starting with `#` skipped), x strictly increasing, at least two points, z = 0 at both ends.
-/// The first problem found goes into `ck` under `path`, with its line number.
-pub(crate) fn read_profile(file: &str, path: &str, ck: &mut Checker) -> Option<(Vec<f64>, Vec<f64>)> {
-    let quoted = format!("\"{file}\"");
-    let text = match std::fs::read_to_string(file) {
-        Ok(t) => t,
-        Err(e) => {
-            ck.push(path, &format!("cannot be read ({e})"), quoted);
-            return None;
-        }
-    };
-    match parse_profile(&text) {
-        Ok(xz) => Some(xz),
-        Err(msg) => {
-            ck.push(path, &format!("{quoted}: {}", msg.0), msg.1);
-            None
-        }
-    }
-}
-
-/// Parse the text of a profile CSV; on error (constraint, value).
+/// Parse the text of a profile CSV: header `x_m,z_m`, then one `x,z` pair per line (blank
+/// lines and lines starting with `#` skipped), x strictly increasing, at least two and at most
+/// [`MAX_PROFILE_POINTS`] points, z = 0 at both ends. On error (constraint with its line
+/// number, value), for the message under `track.irregularity.file`.
 pub fn parse_profile(text: &str) -> Result<(Vec<f64>, Vec<f64>), (String, String)> {
     let mut lines =
         text.lines().enumerate().map(|(i, l)| (i + 1, l.trim())).filter(|(_, l)| !l.is_empty() && !l.starts_with('#'));
@@ -433,6 +486,9 @@ pub fn parse_profile(text: &str) -> Result<(Vec<f64>, Vec<f64>), (String, String
             && !(xv > prev)
         {
             return Err((format!("line {n}: x_m must be strictly increasing (previous {prev})"), xs.to_string()));
+        }
+        if x.len() == MAX_PROFILE_POINTS {
+            return Err((format!("line {n}: must hold at most {MAX_PROFILE_POINTS} points"), "more".into()));
         }
         x.push(xv);
         z.push(zv);
@@ -463,6 +519,29 @@ mod tests {
         for (i, a) in parsed.iter().enumerate() {
             assert!(parsed[..i].iter().all(|b| b != a), "{} parses to a spectrum named before", SPECTRUM_NAMES[i]);
             assert!(psd(*a, 1.0) > 0.0 && psd(*a, 1.0).is_finite());
+        }
+    }
+
+    /// Every spectrum at Ω = 0.5 rad/m against its formula with the constants as tabulated
+    /// (module docs of [`psd`]; the German spectra S = A_v·Ω_c²/((Ω² + Ω_r²)(Ω² + Ω_c²)), the
+    /// FRA ones S = 1e-4·0.25·A_v·Ω_c²/(Ω²(Ω² + Ω_c²)) in m²/(rad/m)), evaluated outside this
+    /// code (Python, double precision) and written to seven digits: a mistyped A_v, Ω_c or
+    /// Ω_r of any one spectrum moves its value by far more than the 1e-6 allowed.
+    #[test]
+    fn every_spectrum_matches_its_formula_at_a_wavenumber() {
+        let want = [
+            (Spectrum::GermanLow, 1.177237e-06),
+            (Spectrum::GermanHigh, 3.153314e-06),
+            (Spectrum::FraClass1, 8.851731e-05),
+            (Spectrum::FraClass2, 7.443584e-05),
+            (Spectrum::FraClass3, 4.983348e-05),
+            (Spectrum::FraClass4, 3.930528e-05),
+            (Spectrum::FraClass5, 1.531707e-05),
+            (Spectrum::FraClass6, 2.478514e-06),
+        ];
+        for (sp, v) in want {
+            let got = psd(sp, 0.5);
+            assert!((got / v - 1.0).abs() < 1e-6, "{sp:?}: S(0.5) = {got:e}, want {v:e}");
         }
     }
 

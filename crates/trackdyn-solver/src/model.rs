@@ -278,9 +278,25 @@ fn check_time_step(dt: f64, v: f64, h: f64, f_max: f64) -> Result<f64, SolverErr
     Ok(dt)
 }
 
+/// The field (and its value) that sets the automatic step: the irregularity's shortest
+/// wavelength (a dip's length, a profile's point spacing, a random profile's λ_min) when its
+/// passing frequency V/λ is the highest one and sets the step rather than the elements,
+/// otherwise the train speed.
+fn automatic_step_blame(track: &Track, v: f64, f_auto: f64, per_period: f64, dt_elem: f64) -> (String, f64) {
+    if let Some(irr) = track.irregularity()
+        && let Some(l) = irr.shortest_wavelength()
+        && v / l >= f_auto
+        && 1.0 / (per_period * f_auto) < dt_elem
+    {
+        return (format!("track.irregularity.{}", irr.wavelength_field()), l);
+    }
+    ("train.speed".into(), v)
+}
+
 /// The time step and the number of steps: the automatic rule, or the user's step. Errors
 /// blame the field that sets the failing quantity: `solver.time_step` when the user set it,
-/// otherwise the train speed (or the rail, for a non-finite frequency).
+/// the irregularity when its shortest wavelength sets the automatic step, otherwise the
+/// train speed (or the rail, for a non-finite frequency).
 fn time_stepping(
     s: &crate::params::SolverParams,
     track: &Track,
@@ -292,8 +308,9 @@ fn time_stepping(
     let f_auto = f_max.max(f_pinned);
     let dt_elem = h / (v * s.steps_per_element);
     let dt_auto = if f_auto > 0.0 { dt_elem.min(1.0 / (s.steps_per_period * f_auto)) } else { dt_elem };
+    let blamed = automatic_step_blame(track, v, f_auto, s.steps_per_period, dt_elem);
     let (dt, path, value) = match s.time_step {
-        None => (crate::lanes::grid_time_step(dt_auto).map_or(dt_auto, |g| g.0), "train.speed", v),
+        None => (crate::lanes::grid_time_step(dt_auto).map_or(dt_auto, |g| g.0), blamed.0.as_str(), blamed.1),
         Some(dt) => (check_time_step(dt, v, h, f_max)?, "solver.time_step", dt),
     };
     if dt.is_nan() || dt < MIN_TIME_STEP {

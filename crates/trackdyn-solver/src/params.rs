@@ -73,10 +73,18 @@ pub enum IrregularityParams {
     /// A measured or designed profile: a CSV file with the header `x_m,z_m` (position [m],
     /// irregularity [m], positive = a dip), x strictly increasing, linearly interpolated, 0
     /// outside the file's range; z must be 0 at the first and the last point. A relative path
-    /// is relative to the model file.
+    /// is relative to where it is written (docs/irregularity.md, "Profile files"). The solver
+    /// reads no files: the reader of the model (the study layer) loads the file into `points`
+    /// before validation.
     Profile {
         /// Path of the CSV file.
         file: String,
+        /// The file's points as its reader parsed them, or why it could not (a constraint and
+        /// the value, for the message under `track.irregularity.file`); `None` until it is
+        /// loaded, which validation refuses. Not part of the model file (nor of a run's id).
+        #[serde(skip)]
+        #[schemars(skip)]
+        points: Option<Result<std::sync::Arc<ProfilePoints>, (String, String)>>,
     },
     /// A random profile drawn from a one-sided PSD by harmonic superposition (random phases),
     /// reproducible from its seed on any machine.
@@ -99,6 +107,16 @@ pub enum IrregularityParams {
         #[serde(default)]
         ramp_length: Option<f64>,
     },
+}
+
+/// The points of a profile file: positions x [m], strictly increasing, and irregularities
+/// z [m] (positive = a dip), as many as there are positions.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ProfilePoints {
+    /// Positions [m].
+    pub x: Vec<f64>,
+    /// Irregularity at each position [m].
+    pub z: Vec<f64>,
 }
 
 /// A vertical track irregularity PSD (one-sided, per rad/m: S(Ω) in m²/(rad/m)).
@@ -319,13 +337,15 @@ pub struct TrainParams {
 /// The wheel–rail contact law (docs/contact.md). The contact compression δ = z_w − w − r is the
 /// wheel's displacement z_w less the rail's w under it and the irregularity r (all positive
 /// downward), measured from the wheel just touching the nominal rail.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema, Default)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(tag = "law", rename_all = "snake_case", deny_unknown_fields)]
 pub enum ContactParams {
     /// The wheel follows the rail surface: no contact spring, the contact force is whatever
     /// keeps it there (negative when the real wheel would lift off). The default.
-    #[default]
-    Rigid,
+    // A struct variant with no fields, so that `deny_unknown_fields` refuses
+    // `{"law": "rigid", "stiffness": 1e9}` (serde lets a unit variant of an internally
+    // tagged enum ignore extra keys); it reads and writes as `{"law": "rigid"}` all the same.
+    Rigid {},
     /// A linear contact spring F = k_H·δ.
     Linear {
         /// Contact stiffness k_H [N/m]; > 0.
@@ -345,10 +365,17 @@ pub enum ContactParams {
         /// G(R) for the tread `tread`.
         #[serde(default)]
         wheel_radius: Option<f64>,
-        /// Tread of the G(R) formula with `wheel_radius`: conical (new) or worn. Default conical.
+        /// Tread of the G(R) formula with `wheel_radius`: conical (new) or worn. Default conical;
+        /// `worn` is refused together with `coefficient`, which it would not change.
         #[serde(default)]
         tread: Tread,
     },
+}
+
+impl Default for ContactParams {
+    fn default() -> Self {
+        ContactParams::Rigid {}
+    }
 }
 
 /// Wheel tread profile of the Hertz coefficient formula.
@@ -759,7 +786,32 @@ fn format_error(e: &serde_path_to_error::Error<serde_json::Error>) -> crate::Sol
     } else {
         format!("{path}: {inner}")
     };
-    crate::SolverError::Format(msg)
+    crate::SolverError::Format(user_words(&msg))
+}
+
+/// A serde message in the model file's words: the Rust type names it gives for what was
+/// expected (`internally tagged enum ContactParams`, `struct TrackParams`) become what the
+/// file must hold there.
+fn user_words(msg: &str) -> String {
+    const TAGGED: [(&str, &str); 3] = [
+        ("internally tagged enum ContactParams", "a contact law object such as {\"law\": \"hertz\", ...}"),
+        ("internally tagged enum IrregularityParams", "an irregularity object such as {\"kind\": \"cosine_dip\", ...}"),
+        ("internally tagged enum VehicleParams", "a vehicle object such as {\"type\": \"moving_force\", ...}"),
+    ];
+    let mut out = msg.to_string();
+    for (rust, user) in TAGGED {
+        out = out.replace(rust, user);
+    }
+    for (prefix, user) in [("struct ", "an object"), ("enum ", "one of the names listed in the schema")] {
+        while let Some(i) = out.find(&format!("expected {prefix}")) {
+            let start = i + "expected ".len();
+            let name_end = out[start + prefix.len()..]
+                .find(|c: char| !c.is_alphanumeric() && c != '_')
+                .map_or(out.len(), |e| start + prefix.len() + e);
+            out.replace_range(start..name_end, user);
+        }
+    }
+    out
 }
 
 #[cfg(test)]

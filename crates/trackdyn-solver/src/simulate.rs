@@ -342,6 +342,20 @@ impl<'m> Loop<'m> {
         Ok(())
     }
 
+    /// What can make a response blow up, with the fields that set it: the irregularity first
+    /// when there is one.
+    fn blow_up_causes(&self) -> &'static str {
+        const STEP: &str = "a time step too long for the model (solver.steps_per_period, solver.steps_per_element, solver.time_step), or stiffnesses out of range (the supports: track.rail.bending_stiffness, track.pads.stiffness, track.foundation.stiffness)";
+        if self.model.track.irregularity().is_some() {
+            concat!(
+                "an irregularity too rough for the contact (track.irregularity: a dip too deep or too short, a profile too steep, a wavelength_min too short), ",
+                "or a time step too long for the model (solver.steps_per_period, solver.steps_per_element, solver.time_step), or stiffnesses out of range (the supports: track.rail.bending_stiffness, track.pads.stiffness, track.foundation.stiffness)"
+            )
+        } else {
+            STEP
+        }
+    }
+
     /// After the last step: refuse a non-finite final state.
     pub(crate) fn end(&self) -> Result<(), SolverError> {
         let model = self.model;
@@ -369,20 +383,30 @@ impl<'m> Loop<'m> {
         self.end()
     }
 
-    /// Refuse a step with a non-finite contact force or body acceleration, or whose rail
-    /// deflection under a wheel is not finite or beyond the deflection limit (a blow-up:
-    /// [`GROWTH_LIMIT`], [`DEFLECTION_LIMIT`]).
+    /// Refuse a step with a non-finite contact force or body acceleration, a contact force
+    /// beyond [`GROWTH_LIMIT`] times the heaviest static wheel load, or a rail deflection under
+    /// a wheel that is not finite or beyond the deflection limit (a blow-up: [`GROWTH_LIMIT`],
+    /// [`DEFLECTION_LIMIT`]). The force catches the responses an irregularity drives, which
+    /// load the wheel more than they deflect the rail.
     fn check(&self, step: usize, time_s: f64, force: &[f64]) -> Result<(), SolverError> {
         let fail = |what: String| Err(SolverError::Numerical { step, time_s, what });
         if force.iter().any(|f| !f.is_finite()) || self.bodies.xdd().iter().any(|a| !a.is_finite()) {
             return fail("non-finite contact force or body acceleration".into());
         }
+        let load = self.model.train.static_loads.iter().fold(0.0f64, |a, &b| a.max(b.abs()));
+        if let Some((j, f)) = force.iter().enumerate().find(|(_, f)| load > 0.0 && f.abs() > GROWTH_LIMIT * load) {
+            return fail(format!(
+                "the contact force of wheel {j} is {f:.3e} N, beyond {GROWTH_LIMIT:e} times the static wheel load ({load:.3e} N): the response blew up: {}",
+                self.blow_up_causes()
+            ));
+        }
         for (j, p) in self.wheels.points.iter().enumerate() {
             let w = p.value(self.track.x());
             if w.is_nan() || w.abs() > self.deflection_limit {
                 return fail(format!(
-                    "the rail deflection under wheel {j} is {w:.3e} m, beyond {:.3e} m (the smaller of {GROWTH_LIMIT:e} times the static one and {DEFLECTION_LIMIT} m): the response blew up: a time step too long for the model (solver.steps_per_period, solver.steps_per_element, solver.time_step), or stiffnesses out of range (the supports: track.rail.bending_stiffness, track.pads.stiffness, track.foundation.stiffness)",
-                    self.deflection_limit
+                    "the rail deflection under wheel {j} is {w:.3e} m, beyond {:.3e} m (the smaller of {GROWTH_LIMIT:e} times the static one and {DEFLECTION_LIMIT} m): the response blew up: {}",
+                    self.deflection_limit,
+                    self.blow_up_causes()
                 ));
             }
         }

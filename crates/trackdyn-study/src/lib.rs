@@ -13,12 +13,14 @@
 //! Every Parquet file is written and read through [`parquet_file`].
 
 pub mod history;
+pub mod input;
 pub mod lhs;
 pub mod merge;
 pub mod model_file;
 pub mod outdir;
 pub mod parquet_file;
 pub mod path;
+pub mod profile;
 pub mod provenance;
 pub mod refine;
 pub mod runner;

@@ -147,12 +147,23 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<MergeSummary, MergeError> {
     if !problems.is_empty() {
         return Err(inconsistent(format!("cannot merge: {}", problems.join("; "))));
     }
-    let mut od = OutDir::open(out, &study, None)?;
+    let created = !out.exists();
+    let written = write_merged(out, &study, &store);
+    if written.is_err() && created {
+        // A failed merge (a full disk) leaves no half-made directory behind.
+        let _ = std::fs::remove_dir_all(out);
+    }
+    written
+}
+
+/// Write the merged directory `out`: a part file with every record and the table.
+fn write_merged(out: &Path, study: &Study, store: &Store) -> Result<MergeSummary, MergeError> {
+    let mut od = OutDir::open(out, study, None)?;
     let all: Vec<usize> = (0..study.runs.len()).collect();
     // The merged records also go in as a part file, so the merged directory resumes like any.
     let rows: Vec<&RunRecord> = study.runs.iter().map(|r| &store.records[&r.id]).collect();
-    od.write_part(&encode_part(out, &store, &rows, &part_metadata(&study, None))?)?;
-    let digest = write_runs(&od.table(), &study, &all, &store, &table_metadata(&study, None))?;
+    od.write_part(&encode_part(out, store, &rows, &part_metadata(study, None))?)?;
+    let digest = write_runs(&od.table(), study, &all, store, &table_metadata(study, None))?;
     od.finish(digest)?;
     let failed = study.runs.iter().filter(|r| store.records[&r.id].status == Status::Failed).count();
     Ok(MergeSummary { total: all.len(), failed, table: od.table() })

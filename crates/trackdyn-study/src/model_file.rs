@@ -4,8 +4,9 @@
 //! JSON is read strictly: a key given twice in one object is an error (serde would silently
 //! keep the last), a UTF-8 byte-order mark at the start is skipped. A study's `model` path is
 //! resolved relative to the study file's real location (a symbolic link to a study finds the
-//! model beside its target); it must be a relative path, and it may reach a neighbouring
-//! directory with `..` (the shipped studies share base models that way). A chain of study files
+//! model beside its target); an absolute path is taken as it is, and a relative one may reach a
+//! neighbouring directory with `..` (the shipped studies share base models that way): a study
+//! may read any model its user can (docs/reliability.md, "Paths"). A chain of study files
 //! that refers back to one of its own files is refused as a cycle.
 //!
 //! Study and model files are JSON, or TOML when their name ends in `.toml` (the same keys and
@@ -14,7 +15,7 @@
 //!
 //! A relative `track.irregularity.file` (a profile CSV) is made relative to the real
 //! directory of the file the model is written in (the model file, or the study file for an
-//! inline model) before the solver reads it.
+//! inline model) before the study layer reads it ([`crate::profile`]).
 
 use std::path::{Path, PathBuf};
 
@@ -46,6 +47,14 @@ pub enum ModelFileError {
         /// 1-based column.
         column: usize,
         /// What the parser said.
+        msg: String,
+    },
+    /// A value TOML can write but a trackdyn file cannot hold (nan, inf, a date-time).
+    #[error("{path}: {msg}")]
+    Value {
+        /// The file.
+        path: PathBuf,
+        /// The key path, what is wrong and the value.
         msg: String,
     },
     /// A file type that is neither JSON nor TOML.
@@ -86,13 +95,16 @@ pub fn read_document(p: &Path) -> Result<Value, ModelFileError> {
     if matches!(ext.as_deref(), Some("yaml" | "yml")) {
         return Err(ModelFileError::Unsupported(p.to_path_buf()));
     }
-    let text = std::fs::read_to_string(p).map_err(|error| ModelFileError::Io { path: p.to_path_buf(), error })?;
+    let text = crate::input::read_text(p, crate::input::MAX_DOCUMENT_BYTES)
+        .map_err(|error| ModelFileError::Io { path: p.to_path_buf(), error })?;
     if ext.as_deref() == Some("toml") {
-        return toml::from_str(&text).map_err(|e| {
+        let table: toml::Table = toml::from_str(&text).map_err(|e| {
             let (line, column) = line_column(&text, e.span().map_or(0, |s| s.start));
             let msg = e.message().trim().to_string();
             ModelFileError::Syntax { path: p.to_path_buf(), format: "TOML", line, column, msg }
-        });
+        })?;
+        return toml_to_json(toml::Value::Table(table), "")
+            .map_err(|msg| ModelFileError::Value { path: p.to_path_buf(), msg });
     }
     crate::strict_json::from_str(&text).map_err(|e| ModelFileError::Syntax {
         path: p.to_path_buf(),
@@ -100,6 +112,31 @@ pub fn read_document(p: &Path) -> Result<Value, ModelFileError> {
         line: e.line(),
         column: e.column(),
         msg: e.to_string().split(" at line").next().unwrap_or_default().to_string(),
+    })
+}
+
+/// A TOML value as JSON, refusing what JSON refuses: `nan` and `inf` are not numbers of a
+/// trackdyn file (serde would turn them into JSON nulls, "absent", silently), and a date-time
+/// is no value of one. `at` is the key path, for the message.
+fn toml_to_json(v: toml::Value, at: &str) -> Result<Value, String> {
+    let key = |k: &str| if at.is_empty() { k.to_string() } else { format!("{at}.{k}") };
+    Ok(match v {
+        toml::Value::String(s) => Value::String(s),
+        toml::Value::Integer(i) => Value::from(i),
+        toml::Value::Float(x) => match serde_json::Number::from_f64(x) {
+            Some(n) => Value::Number(n),
+            None => return Err(format!("{at}: must be a finite number, got {x}")),
+        },
+        toml::Value::Boolean(b) => Value::Bool(b),
+        toml::Value::Datetime(d) => {
+            return Err(format!("{at}: a date-time is not a value of a trackdyn file, got {d}"));
+        }
+        toml::Value::Array(a) => Value::Array(
+            a.into_iter().enumerate().map(|(i, e)| toml_to_json(e, &format!("{at}[{i}]"))).collect::<Result<_, _>>()?,
+        ),
+        toml::Value::Table(t) => Value::Object(
+            t.into_iter().map(|(k, e)| Ok((k.clone(), toml_to_json(e, &key(&k))?))).collect::<Result<_, String>>()?,
+        ),
     })
 }
 
@@ -131,17 +168,14 @@ fn real_path(p: &Path) -> Result<PathBuf, ModelFileError> {
     std::fs::canonicalize(p).map_err(|error| ModelFileError::Io { path: p.to_path_buf(), error })
 }
 
-/// The file a `model` path names: relative to the real directory of the study file.
+/// The file a `model` path names: an absolute path as it is, a relative one relative to the
+/// real directory of the study file.
 fn referenced_path(study_file: &Path, real: &Path, reference: &str) -> Result<PathBuf, ModelFileError> {
     let bad = |msg: String| ModelFileError::Reference { path: study_file.to_path_buf(), msg };
     if reference.trim().is_empty() {
         return Err(bad("must be the path of a model file, got an empty string".into()));
     }
-    let rel = Path::new(reference);
-    if rel.has_root() || rel.is_absolute() {
-        return Err(bad(format!("must be a path relative to the study file, got the absolute path `{reference}`")));
-    }
-    Ok(real.parent().unwrap_or(Path::new("/")).join(rel))
+    Ok(real.parent().unwrap_or(Path::new("/")).join(reference))
 }
 
 fn model_value_in(p: &Path, chain: &mut Vec<PathBuf>) -> Result<Value, ModelFileError> {
@@ -209,14 +243,23 @@ pub fn apply_overrides(v: &mut Value, sets: &[String]) -> Result<(), ModelFileEr
     Ok(())
 }
 
-/// The value of `--set PATH=TEXT`: JSON, or else the text as a string; a number too large
-/// for a 64-bit float (`1e400`) is an error, not a string.
+/// The value of `--set PATH=TEXT`: JSON, or else the text as a string. A number too large
+/// for a 64-bit float (`1e400`) is an error, not a string, and so is malformed JSON: a text
+/// that starts like an object, an array or a quoted string.
 fn override_value(path: &str, text: &str) -> Result<Value, ModelFileError> {
     match crate::strict_json::from_str(text) {
         Ok(v) => Ok(v),
         Err(_) if text.trim().parse::<f64>().is_ok() => Err(ModelFileError::Override(format!(
             "{path}={text}: the number must be finite and within a 64-bit float (magnitude below about 1.8e308)"
         ))),
+        Err(e) if text.trim_start().starts_with(['{', '[', '"']) => {
+            let what = e.to_string();
+            Err(ModelFileError::Override(format!(
+                "{path}={text}: invalid JSON at column {}: {}",
+                e.column(),
+                what.split(" at line").next().unwrap_or_default()
+            )))
+        }
         Err(_) => Ok(Value::String(text.to_string())),
     }
 }
@@ -226,7 +269,9 @@ pub fn load_model(p: &Path, sets: &[String]) -> Result<Model, ModelFileError> {
     let mut v = model_value(p)?;
     apply_overrides(&mut v, sets)?;
     let wrap = |error| ModelFileError::Model { path: p.to_path_buf(), error };
-    ModelParams::from_json_value(&v).map_err(wrap)?.validate().map_err(wrap)
+    let mut params = ModelParams::from_json_value(&v).map_err(wrap)?;
+    crate::profile::load_into(&mut params);
+    params.validate().map_err(wrap)
 }
 
 #[cfg(test)]

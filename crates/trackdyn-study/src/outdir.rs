@@ -108,7 +108,7 @@ impl Manifest {
         if !p.exists() {
             return Ok(None);
         }
-        let text = std::fs::read_to_string(&p).map_err(io(&p))?;
+        let text = crate::input::read_text(&p, crate::input::MAX_MANIFEST_BYTES).map_err(io(&p))?;
         let not_ours =
             |e: serde_json::Error| DirError::Refused(format!("{}: not a trackdyn manifest: {e}", p.display()));
         let v: serde_json::Value = serde_json::from_str(&text).map_err(not_ours)?;
@@ -133,6 +133,40 @@ impl Manifest {
         let text = serde_json::to_string_pretty(self).unwrap_or_default() + "\n";
         write_atomic(&dir.join("manifest.json"), &text)
     }
+}
+
+/// Read a table the way every reader of results does (`summary`, `export`, `plot`, `merge`):
+/// a `runs.parquet` with a `manifest.json` beside it counts only when it is finished and
+/// intact: the manifest records its digest (the study finished) and its bytes have it, and its
+/// metadata names the manifest's study hash. Any other Parquet file (a history, a table
+/// copied out of its directory) is read as it is.
+pub fn read_table(path: &Path) -> Result<parquet_file::ParquetTable, DirError> {
+    let dir = path.parent().filter(|d| !d.as_os_str().is_empty()).unwrap_or(Path::new("."));
+    let beside = path.file_name().is_some_and(|n| n == "runs.parquet") && dir.join("manifest.json").exists();
+    let manifest = if beside { Manifest::read(dir)? } else { None };
+    let Some(m) = manifest else { return Ok(parquet_file::read(path)?) };
+    let rerun = format!("rerun `trackdyn run STUDY --out {}` to complete it", dir.display());
+    let Some(expected) = m.table_digest() else {
+        return Err(DirError::Refused(format!(
+            "{}: the study is unfinished (its manifest.json records no finished table): {rerun}",
+            path.display()
+        )));
+    };
+    let table = parquet_file::read_checked(path, Some(expected)).map_err(|e| match e {
+        TableError::Checksum { .. } => {
+            DirError::Refused(format!("{e}: {rerun}, which rebuilds it from the checkpoints"))
+        }
+        e => e.into(),
+    })?;
+    let hash = table.metadata.get("trackdyn.study_hash").map(String::as_str).unwrap_or("none");
+    if hash != m.study_hash {
+        return Err(DirError::Refused(format!(
+            "{}: the table is of study hash {hash} but its manifest.json says {}: a stale table; {rerun}",
+            path.display(),
+            m.study_hash
+        )));
+    }
+    Ok(table)
 }
 
 /// Write `text` to `path` durably, through a temporary file and a rename.

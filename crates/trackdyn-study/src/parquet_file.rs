@@ -157,7 +157,7 @@ pub fn read(path: &Path) -> Result<ParquetTable, TableError> {
 /// Read the whole file at `path`, which must have the digest `expected` when one is given
 /// (checked before the bytes are decoded, so a corrupted file is reported as such).
 pub fn read_checked(path: &Path, expected: Option<u64>) -> Result<ParquetTable, TableError> {
-    let bytes = std::fs::read(path).map_err(io_error(path))?;
+    let bytes = crate::input::read_bounded(path, crate::input::MAX_TABLE_BYTES).map_err(io_error(path))?;
     let digest = digest(&bytes);
     if let Some(expected) = expected.filter(|&e| e != digest) {
         return Err(TableError::Checksum { path: path.display().to_string(), expected, actual: digest });

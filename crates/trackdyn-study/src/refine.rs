@@ -312,6 +312,13 @@ pub fn run_refined(
             current.runs.push(r);
         }
         let set_aside = std::mem::take(&mut s.set_aside);
+        // The last round's table is not the study's: a stop during this round must leave no
+        // final-looking table (the manifest records none either until the round ends).
+        match std::fs::remove_file(&s.table) {
+            Ok(()) => {}
+            Err(e) if e.kind() == std::io::ErrorKind::NotFound => {}
+            Err(e) => return Err(crate::outdir::DirError::Io { path: s.table.clone(), source: e }.into()),
+        }
         s = run_study(&current, dir, opts, progress)?;
         s.set_aside.splice(0..0, set_aside);
         ran += s.ran;
@@ -424,6 +431,45 @@ mod tests {
         let spec: StudySpec =
             serde_json::from_value(json!({"name": "r", "model": model(), "sweep": sweep, "refine": refine})).unwrap();
         Study::from_spec(spec, &model())
+    }
+
+    /// `extrema` picks what is refined: on f(V) = cos(2π(V − 20)/24), sampled at 20..50 m/s
+    /// every 5 m/s, the interior minimum is at 32 m/s and the interior maximum at 44 m/s (the
+    /// maximum at 20 m/s is an end, not refined). "min" adds runs only between the samples
+    /// around 32, "max" only around 44, "both" around each.
+    #[test]
+    fn extrema_min_max_and_both_refine_around_the_minima_the_maxima_or_both() {
+        let f = |v: f64| (2.0 * std::f64::consts::PI * (v - 20.0) / 24.0).cos();
+        let speed = json!({"parameter": "train.speed", "values": [20.0, 25.0, 30.0, 35.0, 40.0, 45.0, 50.0]});
+        let added = |extrema: &str| -> Vec<f64> {
+            let refine = json!({"parameter": "train.speed", "columns": ["impact_factor"], "extrema": extrema,
+                                "tolerance": 0.1, "max_runs": 10});
+            let study = with_refine(speed.clone(), refine).unwrap();
+            let mut store = Store::new();
+            let ci = store.registry.id("impact_factor", "1", crate::table::Kind::F64);
+            for r in &study.runs {
+                let v = r.values[0].as_f64().unwrap();
+                store.insert(RunRecord {
+                    id: r.id,
+                    status: Status::Ok,
+                    error: None,
+                    wall_time_s: 0.0,
+                    cells: vec![(ci, trackdyn_solver::Value::F64(f(v)))],
+                });
+            }
+            let mut xs: Vec<f64> = propose(&study, &store, 1).iter().map(|r| r.values[0].as_f64().unwrap()).collect();
+            xs.sort_by(f64::total_cmp);
+            xs
+        };
+        let near_min = |x: &f64| (25.0..40.0).contains(x) && *x > 25.0;
+        let near_max = |x: &f64| *x > 40.0 && *x < 50.0;
+        let min = added("min");
+        assert!(!min.is_empty() && min.iter().all(near_min), "min: {min:?}");
+        let max = added("max");
+        assert!(!max.is_empty() && max.iter().all(near_max), "max: {max:?}");
+        let both = added("both");
+        assert!(both.iter().any(near_min) && both.iter().any(near_max), "both: {both:?}");
+        assert!(both.iter().all(|x| near_min(x) || near_max(x)), "both: {both:?}");
     }
 
     #[test]

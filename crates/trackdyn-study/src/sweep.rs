@@ -65,9 +65,11 @@ pub fn hash_text(s: &str) -> u64 {
 }
 
 /// The canonical form of a model value: typed, every default written out, fields in the
-/// order of the Rust types.
+/// order of the Rust types; its profile file loaded into the parameters ([`crate::profile`];
+/// the points are not part of the canonical value).
 pub fn canonical_model(v: &Value) -> Result<(ModelParams, Value), trackdyn_solver::SolverError> {
-    let p = ModelParams::from_json_value(v)?;
+    let mut p = ModelParams::from_json_value(v)?;
+    crate::profile::load_into(&mut p);
     let c = serde_json::to_value(&p).map_err(|e| trackdyn_solver::SolverError::Format(e.to_string()))?;
     Ok((p, c))
 }

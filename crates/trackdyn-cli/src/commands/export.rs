@@ -62,7 +62,7 @@ pub fn run(a: Args) -> anyhow::Result<ExitCode> {
     let path = table_path(&a.dir);
     let text = to_csv(&Table::read(&path)?);
     match &a.output {
-        Some(f) => std::fs::write(f, text).with_context(|| format!("writing {}", f.display()))?,
+        Some(f) => crate::output::write(f, text.as_bytes(), &[&path])?,
         None => std::io::stdout().lock().write_all(text.as_bytes()).context("writing to standard output")?,
     }
     Ok(ExitCode::SUCCESS)

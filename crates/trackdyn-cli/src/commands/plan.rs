@@ -12,7 +12,7 @@ use trackdyn_study::{Shard, Study};
 /// recorded as failed by `trackdyn run`) and make the exit code 1.
 #[derive(clap::Args)]
 pub struct Args {
-    /// Study file (JSON).
+    /// Study file (JSON, or TOML for a name ending in .toml).
     study: PathBuf,
     /// Print JSON (with every run's id and values) instead of text.
     #[arg(long)]

@@ -57,7 +57,7 @@ pub struct Args {
     /// Title (default: the y columns against x, and the study name).
     #[arg(long)]
     title: Option<String>,
-    /// Model or study file (JSON) for the resonance lines, instead of the study stored in the
+    /// Model or study file (JSON or TOML) for the resonance lines, instead of the study stored in the
     /// results.
     #[arg(long, value_name = "FILE")]
     model: Option<PathBuf>,
@@ -155,7 +155,8 @@ pub fn run(a: Args) -> anyhow::Result<ExitCode> {
         log_y: a.log_y,
     };
     let size = a.size.unwrap_or_else(|| figure::default_size(fig.panels.len()));
-    figure::render(&fig, &a.output, size)?;
+    let read: Vec<&Path> = inputs.iter().map(|i| i.table.path.as_path()).collect();
+    figure::render(&fig, &a.output, size, &read)?;
 
     let n_series: usize = fig.panels.iter().map(|p| p.series.len()).sum();
     let runs: usize = inputs.iter().map(|i| i.ok.len()).sum();

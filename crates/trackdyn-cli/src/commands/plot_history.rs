@@ -141,7 +141,7 @@ pub fn run(a: Args) -> anyhow::Result<ExitCode> {
         log_y: false,
     };
     let size = a.size.unwrap_or_else(|| figure::default_size(fig.panels.len()));
-    figure::render(&fig, &a.output, size)?;
+    figure::render(&fig, &a.output, size, &[a.input.as_path()])?;
     let n: usize = fig.panels.iter().map(|p| p.series.len()).sum();
     eprintln!(
         "wrote {}: {n} histories of {} time steps in {} panels",

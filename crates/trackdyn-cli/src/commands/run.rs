@@ -23,7 +23,7 @@ use crate::progress::Reporter;
 /// checkpointed stays).
 #[derive(clap::Args)]
 pub struct Args {
-    /// Study file (JSON).
+    /// Study file (JSON, or TOML for a name ending in .toml).
     study: PathBuf,
     /// Output directory. Default: results/<study name> (when the name is a plain file name).
     #[arg(long, short, value_name = "DIR")]

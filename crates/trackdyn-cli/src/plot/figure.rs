@@ -161,8 +161,9 @@ pub fn default_size(panels: usize) -> (u32, u32) {
     if panels <= 1 { (1200, 800) } else { (1200, 120 + 320 * panels as u32) }
 }
 
-/// Render `fig` to `path` (PNG or SVG by extension) at `size` pixels.
-pub fn render(fig: &Figure, path: &Path, size: (u32, u32)) -> anyhow::Result<()> {
+/// Render `fig` to `path` (PNG or SVG by extension) at `size` pixels, written whole or not
+/// at all and never over one of `inputs` ([`crate::output::write`]).
+pub fn render(fig: &Figure, path: &Path, size: (u32, u32), inputs: &[&Path]) -> anyhow::Result<()> {
     font::register();
     if fig.panels.iter().all(|p| p.series.iter().all(|s| s.points.is_empty())) {
         bail!("nothing to plot: no series has a point");
@@ -171,7 +172,7 @@ pub fn render(fig: &Figure, path: &Path, size: (u32, u32)) -> anyhow::Result<()>
     if w < 200 || h < 150 {
         bail!("image size {w}x{h} is too small: at least 200x150");
     }
-    match Format::of(path)? {
+    let bytes = match Format::of(path)? {
         Format::Png => {
             let mut buf = vec![0u8; w as usize * h as usize * 3];
             {
@@ -179,13 +180,14 @@ pub fn render(fig: &Figure, path: &Path, size: (u32, u32)) -> anyhow::Result<()>
                 draw(fig, &root, Format::Png).map_err(|e| anyhow!("drawing the figure: {e}"))?;
                 root.present().map_err(|e| anyhow!("drawing the figure: {e}"))?;
             }
-            let file = std::fs::File::create(path).with_context(|| format!("cannot create {}", path.display()))?;
-            let mut enc = png::Encoder::new(std::io::BufWriter::new(file), w, h);
+            let mut png_bytes = Vec::new();
+            let mut enc = png::Encoder::new(&mut png_bytes, w, h);
             enc.set_color(png::ColorType::Rgb);
             enc.set_depth(png::BitDepth::Eight);
-            let mut wr = enc.write_header().with_context(|| format!("writing {}", path.display()))?;
-            wr.write_image_data(&buf).with_context(|| format!("writing {}", path.display()))?;
-            wr.finish().with_context(|| format!("writing {}", path.display()))?;
+            let mut wr = enc.write_header().with_context(|| format!("encoding {}", path.display()))?;
+            wr.write_image_data(&buf).with_context(|| format!("encoding {}", path.display()))?;
+            wr.finish().with_context(|| format!("encoding {}", path.display()))?;
+            png_bytes
         }
         Format::Svg => {
             let mut svg = String::new();
@@ -194,10 +196,10 @@ pub fn render(fig: &Figure, path: &Path, size: (u32, u32)) -> anyhow::Result<()>
                 draw(fig, &root, Format::Svg).map_err(|e| anyhow!("drawing the figure: {e}"))?;
                 root.present().map_err(|e| anyhow!("drawing the figure: {e}"))?;
             }
-            std::fs::write(path, svg).with_context(|| format!("cannot write {}", path.display()))?;
+            svg.into_bytes()
         }
-    }
-    Ok(())
+    };
+    crate::output::write(path, &bytes, inputs)
 }
 
 /// Range of `values` padded by `pad` of the span each side; a single value gets a range

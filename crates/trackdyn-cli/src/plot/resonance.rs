@@ -59,7 +59,9 @@ pub fn model_from_file(path: &Path) -> anyhow::Result<Value> {
 pub fn estimate(model: &Value, sets: &[String]) -> anyhow::Result<Option<Resonance>> {
     let mut v = model.clone();
     model_file::apply_overrides(&mut v, sets)?;
-    let m = ModelParams::from_json_value(&v)?.validate()?;
+    let mut p = ModelParams::from_json_value(&v)?;
+    trackdyn_study::profile::load_into(&mut p);
+    let m = p.validate()?;
     Ok(m.resonance())
 }
 

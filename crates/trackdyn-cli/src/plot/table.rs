@@ -78,9 +78,11 @@ pub struct Table {
 }
 
 impl Table {
-    /// Read the whole file (through the study crate's shared Parquet reader).
+    /// Read the whole file (through the study crate's shared Parquet reader): a
+    /// `runs.parquet` of an output directory only when it is finished and has the digest its
+    /// manifest records ([`trackdyn_study::outdir::read_table`]).
     pub fn read(path: &Path) -> anyhow::Result<Table> {
-        let t = trackdyn_study::parquet_file::read(path)?;
+        let t = trackdyn_study::outdir::read_table(path)?;
         let mut columns: Vec<Column> = t
             .schema
             .fields()

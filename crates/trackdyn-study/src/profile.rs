@@ -1,0 +1,37 @@
+//! Loading the profile files a model names (`track.irregularity.file`) into its parameters:
+//! the solver reads no files, so the study layer reads each one (a regular file within
+//! [`crate::input::MAX_PROFILE_BYTES`]), parses it with the solver's
+//! [`trackdyn_solver::irregularity::parse_profile`] and hands the points over. A file that
+//! cannot be read or parsed is handed over as its error, which the model's validation
+//! reports under `track.irregularity.file`.
+//!
+//! A relative path is relative to where it is written: the model or study file that holds
+//! it (made absolute when that file is read, [`crate::model_file::resolve_files`]), the
+//! study file for a swept value, the working directory for `--set`.
+
+use std::path::Path;
+use std::sync::Arc;
+
+use trackdyn_solver::ModelParams;
+use trackdyn_solver::irregularity::parse_profile;
+use trackdyn_solver::params::{IrregularityParams, ProfilePoints};
+
+use crate::input::{MAX_PROFILE_BYTES, read_text};
+
+/// The points of the profile file `file`, or (constraint, value) for the message.
+pub fn read_profile(file: &str) -> Result<Arc<ProfilePoints>, (String, String)> {
+    let quoted = format!("\"{file}\"");
+    let text =
+        read_text(Path::new(file), MAX_PROFILE_BYTES).map_err(|e| (format!("cannot be read ({e})"), quoted.clone()))?;
+    let (x, z) = parse_profile(&text).map_err(|(c, v)| (format!("{quoted}: {c}"), v))?;
+    Ok(Arc::new(ProfilePoints { x, z }))
+}
+
+/// Load the profile file of `params`, if it names one and it is not loaded yet.
+pub fn load_into(params: &mut ModelParams) {
+    if let Some(IrregularityParams::Profile { file, points }) = &mut params.track.irregularity
+        && points.is_none()
+    {
+        *points = Some(read_profile(file));
+    }
+}
