@@ -186,3 +186,172 @@ fn a_sigkill_in_the_first_milliseconds_leaves_a_directory_that_resumes() {
         assert_eq!(r.code, 0, "kill after {} us: {}", 500 * i, r.stderr);
     }
 }
+
+#[cfg(unix)]
+#[test]
+fn fifos_devices_and_oversized_files_are_refused_before_reading() {
+    let tmp = tempfile::tempdir().unwrap();
+    let fifo = tmp.path().join("profile.csv");
+    assert!(Command::new("mkfifo").arg(&fifo).status().unwrap().success(), "mkfifo");
+    let model = p(&corpus_dir().join("inputs/model.json"));
+    let set_profile = format!(r#"track.irregularity={{"kind":"profile","file":"{}"}}"#, p(&fifo));
+    let linear = r#"train.contact={"law":"linear","stiffness":1e9}"#;
+    for cmd in ["plan", "simulate"] {
+        let r = run(&args(&[cmd, &model, "--set", linear, "--set", &set_profile]), tmp.path(), LIMIT);
+        assert_eq!(r.code, 2, "{cmd}: {}", r.stderr);
+        assert!(r.stderr.contains("track.irregularity.file") && r.stderr.contains("is a FIFO"), "{}", r.stderr);
+    }
+    // A study that is a FIFO, a model that is a link to /dev/zero.
+    let study_fifo = tmp.path().join("study.json");
+    assert!(Command::new("mkfifo").arg(&study_fifo).status().unwrap().success());
+    let r = run(&args(&["run", &p(&study_fifo), "--out", &p(&tmp.path().join("o"))]), tmp.path(), LIMIT);
+    assert!(r.code == 2 && r.stderr.contains("study.json") && r.stderr.contains("is a FIFO"), "{}", r.stderr);
+    let zero = tmp.path().join("zero.json");
+    std::os::unix::fs::symlink("/dev/zero", &zero).unwrap();
+    std::fs::write(tmp.path().join("s.json"), r#"{"name": "z", "model": "zero.json"}"#).unwrap();
+    let r = run(&args(&["plan", &p(&tmp.path().join("s.json"))]), tmp.path(), LIMIT);
+    assert!(
+        r.code == 2 && r.stderr.contains("zero.json") && r.stderr.contains("is a character device"),
+        "{}",
+        r.stderr
+    );
+    // A study of 17 MiB (sparse: nothing is written) is refused by its size, naming the file.
+    let big = tmp.path().join("big.json");
+    std::fs::File::create(&big).unwrap().set_len(17 << 20).unwrap();
+    let r = run(&args(&["plan", &p(&big)]), tmp.path(), LIMIT);
+    assert!(
+        r.code == 2 && r.stderr.contains("big.json") && r.stderr.contains("is 17825792 bytes, more than the 16777216"),
+        "{}",
+        r.stderr
+    );
+    // An output directory whose runs.parquet is a link to /dev/zero.
+    let out = tmp.path().join("out");
+    let study = p(&corpus_dir().join("inputs/bom-study.json"));
+    assert_eq!(run(&args(&["run", &study, "--out", &p(&out), "--quiet"]), tmp.path(), LIMIT).code, 0);
+    std::fs::remove_file(out.join("runs.parquet")).unwrap();
+    std::os::unix::fs::symlink("/dev/zero", out.join("runs.parquet")).unwrap();
+    let r = run(&args(&["summary", &p(&out)]), tmp.path(), LIMIT);
+    assert!(r.code == 2 && r.stderr.contains("is a character device"), "{}", r.stderr);
+}
+
+#[test]
+fn readers_verify_the_table_digest_and_writers_refuse_their_inputs() {
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("out");
+    // An absolute model path is accepted.
+    let abs = tmp.path().join("abs.json");
+    let model = p(&std::fs::canonicalize(corpus_dir().join("inputs/model.json")).unwrap());
+    std::fs::write(
+        &abs,
+        format!(
+            r#"{{"name": "abs", "model": "{model}", "sweep": {{"parameter": "train.speed", "values": [20, 30]}}}}"#
+        ),
+    )
+    .unwrap();
+    let r = run(&args(&["run", &p(&abs), "--out", &p(&out), "--quiet"]), tmp.path(), LIMIT);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    let table = out.join("runs.parquet");
+    let good = std::fs::read(&table).unwrap();
+    let csv = p(&tmp.path().join("t.csv"));
+    let png = p(&tmp.path().join("t.png"));
+    let readers: [Vec<String>; 3] = [
+        args(&["summary", &p(&out)]),
+        args(&["export", &p(&out), "--csv", "-o", &csv]),
+        args(&["plot", &p(&out), "--x", "train.speed", "--y", "impact_factor", "-o", &png]),
+    ];
+    for a in &readers {
+        let r = run(a, tmp.path(), LIMIT);
+        assert_eq!(r.code, 0, "{a:?}: {}", r.stderr);
+    }
+    // One flipped bit in the middle of the table: every reader refuses it, as merge does.
+    let mut bad = good.clone();
+    let mid = bad.len() / 2;
+    bad[mid] ^= 1;
+    std::fs::write(&table, &bad).unwrap();
+    for a in &readers {
+        let r = run(a, tmp.path(), LIMIT);
+        assert_eq!(r.code, 2, "{a:?} read a corrupted table: {}", r.stderr);
+        assert!(r.stderr.contains("corrupted") && r.stderr.contains("trackdyn run STUDY --out"), "{}", r.stderr);
+    }
+    std::fs::write(&table, &good).unwrap();
+    // Writers never replace their input, nor a file of an output directory.
+    for target in [p(&table), p(&out.join("manifest.json"))] {
+        let r = run(&args(&["export", &p(&out), "--csv", "-o", &target]), tmp.path(), LIMIT);
+        assert_eq!(r.code, 2, "{}", r.stderr);
+        assert_eq!(std::fs::read(&table).unwrap(), good, "the table is untouched");
+    }
+    let r = run(
+        &args(&["plot", &p(&table), "--x", "train.speed", "--y", "impact_factor", "-o", &p(&table)]),
+        tmp.path(),
+        LIMIT,
+    );
+    assert_eq!(r.code, 2, "{}", r.stderr);
+    assert!(r.stderr.contains("is an input of this command"), "{}", r.stderr);
+    assert_eq!(std::fs::read(&table).unwrap(), good);
+    // No temporary file is left beside the outputs.
+    assert!(!tmp.path().join("t.csv.tmp").exists() && !tmp.path().join("t.png.tmp").exists());
+}
+
+/// A refined study whose first table is there when Ctrl-C comes: the next round removed it
+/// before running, so an interrupted refinement leaves no final-looking table (and `summary`
+/// says the study is unfinished).
+#[cfg(unix)]
+#[test]
+fn ctrl_c_during_a_refine_round_leaves_no_table() {
+    let tmp = tempfile::tempdir().unwrap();
+    let model = std::fs::read_to_string(corpus_dir().join("inputs/model.json")).unwrap();
+    let study = format!(
+        r#"{{"name": "slow-refine", "model": {model}, "sweep": {{"grid": [
+            {{"parameter": "track.length", "values": [24.0]}},
+            {{"parameter": "train.speed", "linspace": {{"start": 20, "stop": 60, "num": 12}}}}]}},
+            "refine": {{"parameter": "train.speed", "columns": ["impact_factor", "contact_force_max_n"],
+                        "extrema": "both", "tolerance": 1e-6, "max_runs": 200}}}}"#
+    );
+    let file = tmp.path().join("slow-refine.json");
+    std::fs::write(&file, study).unwrap();
+    let out = tmp.path().join("out");
+    let child = Command::new(trackdyn())
+        .args(["run", &p(&file), "--out", &p(&out), "--jobs", "1", "--quiet"])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let t0 = Instant::now();
+    while !out.join("runs.parquet").exists() && t0.elapsed() < LIMIT {
+        std::thread::sleep(Duration::from_millis(2));
+    }
+    signal(child.id(), "INT");
+    let o = child.wait_with_output().unwrap();
+    let code = exit_code(&o.status);
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    if code == 130 {
+        assert!(!out.join("runs.parquet").exists(), "an interrupted refinement left a table: {stderr}");
+        let r = run(&args(&["summary", &p(&out)]), tmp.path(), LIMIT);
+        assert_eq!(r.code, 2, "{}", r.stderr);
+    } else {
+        // Every round was over before the signal came: the table is final.
+        assert_eq!(code, 0, "{stderr}");
+        assert_eq!(run(&args(&["summary", &p(&out)]), tmp.path(), LIMIT).code, 0);
+    }
+}
+
+/// A directory that lost its `manifest.json` but kept `study.json` and its parts resumes: the
+/// parts are reused and the manifest written again; another study's run there is refused with
+/// what the directory holds.
+#[test]
+fn a_directory_that_lost_its_manifest_resumes_from_its_parts() {
+    let tmp = tempfile::tempdir().unwrap();
+    let out = p(&tmp.path().join("out"));
+    let study = p(&corpus_dir().join("inputs/bom-study.json"));
+    assert_eq!(run(&args(&["run", &study, "--out", &out, "--quiet"]), tmp.path(), LIMIT).code, 0);
+    std::fs::remove_file(tmp.path().join("out/manifest.json")).unwrap();
+    let r = run(&args(&["run", &study, "--out", &out]), tmp.path(), LIMIT);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    assert!(r.stderr.contains("(2 already done, 0 run now)"), "{}", r.stderr);
+    assert!(tmp.path().join("out/manifest.json").is_file());
+    std::fs::remove_file(tmp.path().join("out/manifest.json")).unwrap();
+    let other = p(&corpus_dir().join("inputs/negative-speed.json"));
+    let r = run(&args(&["run", &other, "--out", &out]), tmp.path(), LIMIT);
+    assert_eq!(r.code, 2, "{}", r.stderr);
+    assert!(r.stderr.contains("lost its manifest.json and holds the results of study `bom`"), "{}", r.stderr);
+}

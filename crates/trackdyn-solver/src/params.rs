@@ -63,7 +63,7 @@ pub enum IrregularityParams {
     /// One cosine-shaped dip: r = (depth/2)(1 − cos(2π(x − centre + length/2)/length)) for
     /// |x − centre| < length/2, 0 elsewhere.
     CosineDip {
-        /// Depth of the dip a [m]; > 0.
+        /// Depth of the dip a [m]; > 0 and at most 0.05 (docs/irregularity.md).
         depth: f64,
         /// Length of the dip L_d [m]; > 0.
         length: f64,
@@ -99,7 +99,8 @@ pub enum IrregularityParams {
         /// Seed of the random generator [-]; integer >= 0. A Monte Carlo study sweeps it.
         #[serde(deserialize_with = "integer_seed")]
         seed: u64,
-        /// Number of harmonics [-]; integer >= 1. Default 1000.
+        /// Number of harmonics [-]; integer >= 1, at most 100000 and at most 2e9 harmonic
+        /// evaluations with the grid's nodes. Default 1000.
         #[serde(default)]
         components: Option<u32>,
         /// Length of the smooth ramp that fades the profile in after x = 0 and out before
@@ -348,7 +349,8 @@ pub enum ContactParams {
     Rigid {},
     /// A linear contact spring F = k_H·δ.
     Linear {
-        /// Contact stiffness k_H [N/m]; > 0.
+        /// Contact stiffness k_H [N/m]; >= 1e7 (softer is no contact: 1 cm of compression under a
+        /// 100 kN wheel).
         stiffness: f64,
         /// Whether the wheel can lose contact (F = 0 for δ <= 0); without it the spring also
         /// pulls. Default true.
@@ -358,7 +360,8 @@ pub enum ContactParams {
     /// Hertz's non-linear contact spring F = C_H·δ^(3/2) for δ > 0 and F = 0 otherwise (loss
     /// of contact). Give either `coefficient` or `wheel_radius`.
     Hertz {
-        /// Hertz coefficient C_H [N/m^1.5]; > 0.
+        /// Hertz coefficient C_H [N/m^1.5]; >= 1e8 (softer is no contact: 1 cm of compression
+        /// under a 100 kN wheel).
         #[serde(default)]
         coefficient: Option<f64>,
         /// Wheel rolling radius R [m], in [0.2, 1.0]: C_H = G^(-3/2) with Jenkins et al.'s (1974)

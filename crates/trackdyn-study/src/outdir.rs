@@ -229,6 +229,31 @@ fn leftover_of_a_start(dir: &Path, name: &str) -> bool {
     }
 }
 
+/// Whether `dir`, which has no `manifest.json`, is an output directory of the study of
+/// `ours` that lost it: its `study.json` resolves to the same study hash. Its parts are then
+/// resumed as they are (each checked against the digest its name records) and `open` writes
+/// the manifest again. A `study.json` of another study is refused, saying which.
+fn lost_its_manifest(dir: &Path, ours: &Manifest) -> Result<bool, DirError> {
+    let file = dir.join("study.json");
+    if !file.is_file() || !dir.join("parts").is_dir() {
+        return Ok(false);
+    }
+    match Study::load(&file) {
+        Ok(s) if s.hash_hex() == ours.study_hash => Ok(true),
+        Ok(s) => Err(DirError::Refused(format!(
+            "{} lost its manifest.json and holds the results of study `{}` (hash {}), not `{}` (hash {}): \
+             run that study with --out {} to rebuild the manifest, or choose another --out directory",
+            dir.display(),
+            s.spec.name,
+            s.hash_hex(),
+            ours.study,
+            ours.study_hash,
+            dir.display()
+        ))),
+        Err(_) => Ok(false),
+    }
+}
+
 /// Refuse `dir` for `ours` without writing anything: a dangling symbolic link, a file, a
 /// directory of another study, shard or format, or one with foreign content.
 fn check(dir: &Path, ours: &Manifest) -> Result<(), DirError> {
@@ -269,6 +294,7 @@ fn check(dir: &Path, ours: &Manifest) -> Result<(), DirError> {
             )))
         }
         Some(_) => Ok(()),
+        None if lost_its_manifest(dir, ours)? => Ok(()),
         None => {
             let foreign = std::fs::read_dir(dir)
                 .map_err(io(dir))?

@@ -35,3 +35,34 @@ pub fn load_into(params: &mut ModelParams) {
         *points = Some(read_profile(file));
     }
 }
+
+/// Make the profile files a sweep names relative to `dir`, the real directory of the study
+/// file it is written in (values of `track.irregularity.file`, and the `file` of swept
+/// `track.irregularity` objects); absolute paths stay as they are.
+pub fn resolve_swept_files(node: &mut crate::spec::SweepSpec, dir: &Path) {
+    let resolve = |f: &mut String| {
+        if !Path::new(f.as_str()).is_absolute() {
+            *f = dir.join(f.as_str()).to_string_lossy().into_owned();
+        }
+    };
+    match node.parameter.as_deref() {
+        Some("track.irregularity.file") => {
+            for v in node.values.iter_mut().flatten() {
+                if let serde_json::Value::String(f) = v {
+                    resolve(f);
+                }
+            }
+        }
+        Some("track.irregularity") => {
+            for v in node.values.iter_mut().flatten() {
+                if let Some(serde_json::Value::String(f)) = v.get_mut("file") {
+                    resolve(f);
+                }
+            }
+        }
+        _ => {}
+    }
+    for child in node.grid.iter_mut().chain(node.zip.iter_mut()).flatten() {
+        resolve_swept_files(child, dir);
+    }
+}

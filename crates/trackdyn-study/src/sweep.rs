@@ -21,6 +21,10 @@ use crate::spec::{LhsSpec, SpacedSpec, StudySpec, SweepSpec};
 /// Most runs one study may expand to.
 pub const MAX_RUNS: usize = 10_000_000;
 
+/// Most memory the expanded runs of a study may take [bytes] (estimated from the size of the
+/// base model, before they are expanded): 4 GB.
+pub const MAX_EXPANSION_BYTES: f64 = 4.0e9;
+
 /// Errors reading, checking or expanding a study.
 #[derive(Debug, thiserror::Error)]
 pub enum StudyError {
@@ -132,10 +136,14 @@ impl Study {
     /// [`Study::load`], with `PATH=VALUE` overrides of the base model (as `--set` gives them).
     pub fn load_with(file: &Path, sets: &[String]) -> Result<Study, StudyError> {
         let v = model_file::read_document(file)?;
-        let spec: StudySpec = serde_path_to_error::deserialize(&v).map_err(|e| {
+        let mut spec: StudySpec = serde_path_to_error::deserialize(&v).map_err(|e| {
             let p = e.path().to_string();
             invalid(format!("{}: {}", file.display(), if p == "." { "study" } else { &p }), e.inner().to_string())
         })?;
+        if let Some(node) = spec.sweep.as_mut() {
+            let real = std::fs::canonicalize(file).unwrap_or_else(|_| file.to_path_buf());
+            crate::profile::resolve_swept_files(node, real.parent().unwrap_or(Path::new(".")));
+        }
         let model = match &spec.model {
             Value::String(rel) => model_file::referenced_model(file, rel)?,
             Value::Object(_) => {
@@ -167,6 +175,19 @@ impl Study {
                 let n = count(node, "sweep")?;
                 if n > MAX_RUNS {
                     return Err(invalid("sweep", format!("expands to {n} runs, more than the {MAX_RUNS} allowed")));
+                }
+                // Each expanded run keeps its parsed model: about twice its JSON text (measured:
+                // 1e6 runs of the corpus model, 0.5 kB of JSON, took 1 GB).
+                let per_run = 2.0 * base.to_string().len() as f64 + 256.0;
+                if n as f64 * per_run > MAX_EXPANSION_BYTES {
+                    return Err(invalid(
+                        "sweep",
+                        format!(
+                            "expands to {n} runs of about {per_run:.0} bytes each in memory, {:.1} GB, more than the {:.0} GB allowed: use fewer runs",
+                            n as f64 * per_run / 1e9,
+                            MAX_EXPANSION_BYTES / 1e9
+                        ),
+                    ));
                 }
                 expand(node, "sweep", &base, &mut parameters)?
             }

@@ -208,3 +208,32 @@ fn the_automatic_time_step_is_on_the_grid_and_shared_by_neighbouring_speeds() {
     v["solver"]["time_step"] = json!(1.9e-4);
     assert_eq!(ModelParams::from_json_value(&v).unwrap().validate().unwrap().solver().dt(), 1.9e-4);
 }
+
+/// Lanes that fail in the same step are each reported as themselves, whatever their places:
+/// two failing runs around a healthy one, and three among two healthy ones (a deep short dip
+/// under the rigid law at 100 m/s: the contact force passes 1000 times the static load at
+/// the same step in every copy). Each outcome is bit for bit the run's alone, and the healthy
+/// runs finish.
+#[test]
+fn two_and_three_lanes_failing_in_one_step_are_each_their_own() {
+    let ms = models();
+    let failing = model(600, |v| {
+        v["train"]["start_position"] = json!(-1.0);
+        v["train"]["speed"] = json!(100.0);
+        v["track"]["irregularity"] = json!({"kind": "cosine_dip", "depth": 0.05, "length": 0.05, "centre": 2.0});
+    });
+    let alone = run(&failing, false);
+    let msg = alone.as_ref().err().map(ToString::to_string).unwrap_or_default();
+    assert!(msg.contains("blew up") && !msg.contains("step 0 "), "the dip must fail the run mid-way: {msg}");
+    assert!(same_operator(&failing, &ms[0]) && same_operator(&failing, &ms[3]));
+    let groups: [Vec<&Model>; 2] =
+        [vec![&failing, &ms[0], &failing], vec![&ms[0], &failing, &ms[3], &failing, &failing]];
+    for group in groups {
+        let out = run_group(&group, false);
+        assert_eq!(out.len(), group.len());
+        for (k, o) in out.iter().enumerate() {
+            assert_eq!(bits(o), bits(&run(group[k], false)), "member {k} of a group of {}", group.len());
+        }
+        assert_eq!(out.iter().filter(|o| o.is_err()).count(), group.len() - if group.len() == 3 { 1 } else { 2 });
+    }
+}
