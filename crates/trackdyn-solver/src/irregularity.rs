@@ -275,29 +275,7 @@ impl Irregularity {
                 ck.finite(&at("centre"), *centre);
                 Kind::CosineDip { depth: *depth, length: *length, centre: *centre }
             }
-            IrregularityParams::Profile { file, points } => {
-                let quoted = format!("\"{file}\"");
-                let p = match points {
-                    Some(Ok(p)) => p,
-                    Some(Err((c, v))) => {
-                        ck.push(&at("file"), &format!("{quoted}: {c}"), v);
-                        return None;
-                    }
-                    None => {
-                        let c = "was not loaded: the solver reads no files, the model's reader loads them";
-                        ck.push(&at("file"), c, quoted);
-                        return None;
-                    }
-                };
-                if let Some(z) = p.z.iter().find(|z| z.abs() > MAX_IRREGULARITY) {
-                    let c = format!(
-                        "{quoted}: z_m must be at most {MAX_IRREGULARITY} m in magnitude (docs/irregularity.md)"
-                    );
-                    ck.push(&at("file"), &c, z);
-                    return None;
-                }
-                Kind::Profile { x: p.x.clone(), z: p.z.clone() }
-            }
+            IrregularityParams::Profile { file, points } => profile_kind(file, points.as_ref(), &at("file"), ck)?,
             IrregularityParams::Random { spectrum, wavelength_min, wavelength_max, seed, components, ramp_length } => {
                 let (l1, l2) = (*wavelength_min, *wavelength_max);
                 ck.positive(&at("wavelength_min"), l1);
@@ -453,6 +431,34 @@ impl Irregularity {
         }
         (sum / (x1 - x0)).sqrt()
     }
+}
+
+/// The profile of a file whose points the model's reader loaded (or the error it met),
+/// checked against the amplitude bound; problems go into `ck` under `path`.
+fn profile_kind(
+    file: &str,
+    points: Option<&Result<std::sync::Arc<crate::params::ProfilePoints>, (String, String)>>,
+    path: &str,
+    ck: &mut Checker,
+) -> Option<Kind> {
+    let quoted = format!("\"{file}\"");
+    let p = match points {
+        Some(Ok(p)) => p,
+        Some(Err((c, v))) => {
+            ck.push(path, c, v);
+            return None;
+        }
+        None => {
+            ck.push(path, "was not loaded: the solver reads no files, the model's reader loads them", quoted);
+            return None;
+        }
+    };
+    if let Some(z) = p.z.iter().find(|z| z.abs() > MAX_IRREGULARITY) {
+        let c = format!("{quoted}: z_m must be at most {MAX_IRREGULARITY} m in magnitude (docs/irregularity.md)");
+        ck.push(path, &c, z);
+        return None;
+    }
+    Some(Kind::Profile { x: p.x.clone(), z: p.z.clone() })
 }
 
 /// Parse the text of a profile CSV: header `x_m,z_m`, then one `x,z` pair per line (blank
