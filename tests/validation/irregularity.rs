@@ -526,3 +526,21 @@ fn studies_resolve_profile_files_and_sweep_seeds() {
     assert_eq!(profiles.len(), 3);
     assert!(profiles[0] != profiles[1] && profiles[1] != profiles[2], "{profiles:?}");
 }
+
+/// A profile of more than 1,000,000 points is refused by its point count (and a file beyond
+/// 64 MiB by its size, before it is read), naming the file, not the train speed.
+#[test]
+fn a_profile_with_too_many_points_names_the_file() {
+    let mut text = String::from("x_m,z_m\n");
+    for i in 0..=1_000_001u32 {
+        text.push_str(&format!("{}e-3,0\n", i));
+    }
+    let d = tempfile::tempdir().unwrap();
+    let f = csv(d.path(), "long.csv", &text);
+    let e = invalid(json!({"kind": "profile", "file": f}), 2000.0);
+    assert!(e.contains("track.irregularity.file") && e.contains("must hold at most 1000000 points"), "{e}");
+    let big = d.path().join("big.csv");
+    std::fs::File::create(&big).unwrap().set_len(65 << 20).unwrap();
+    let e = invalid(json!({"kind": "profile", "file": big.to_string_lossy()}), 2000.0);
+    assert!(e.contains("track.irregularity.file: cannot be read") && e.contains("more than the 67108864 bytes"), "{e}");
+}

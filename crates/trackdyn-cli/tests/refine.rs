@@ -88,15 +88,19 @@ fn refined_table_is_the_same_for_any_thread_count_after_a_kill_and_from_shards()
     loop {
         assert!(t0.elapsed() < Duration::from_secs(120), "no refinement round appeared");
         assert!(child.try_wait().unwrap().is_none(), "the refinement ended before it could be killed");
-        // runs.parquet is replaced by a rename: whenever it exists, it reads whole.
-        if table.exists() && read(&table).num_rows() > 19 {
+        // runs.parquet is replaced by a rename, and removed when the next round starts: a copy
+        // that opens reads whole.
+        let copy = d.path().join("copy.parquet");
+        if std::fs::copy(&table, &copy).is_ok() && read(&copy).num_rows() > 19 {
             break;
         }
         std::thread::sleep(Duration::from_millis(1));
     }
     child.kill().unwrap();
     child.wait().unwrap();
-    let at_kill = read(&table).num_rows();
+    // The round that was running had removed the last round's table: a killed refinement
+    // leaves no final-looking table (or, killed in the instant before, one of fewer rows).
+    let at_kill = if table.exists() { read(&table).num_rows() } else { 0 };
     assert!(at_kill < reference.num_rows(), "killed after the refinement ended: {at_kill} rows");
     let resumed = run(&["run", s(&study), "--out", s(&killed), "--jobs", "2", "-q"]);
     assert!(resumed.status.success(), "{}", String::from_utf8_lossy(&resumed.stderr));
