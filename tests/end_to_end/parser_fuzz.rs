@@ -3,8 +3,9 @@
 //! JSON, leaf by leaf), and random `--set` overrides. The property is that each input is either
 //! accepted or refused with an error: never a panic (which proptest reports as a failure).
 //!
-//! Validation of the physical values (`ModelParams::validate`, which builds the mesh) is left
-//! out: the solver's own limits guard it, and the corpus (tests/corpus) holds its cases. The
+//! Validation of the physical values (`ModelParams::validate`, which builds the mesh) is
+//! reached too, for the first run of each accepted study and for each accepted override: the
+//! solver's limits are checked before it allocates, so a random value is refused cheaply. The
 //! case counts are bounded so that the file takes seconds; the expansion sizes are bounded by
 //! the generated numbers (at most a few values per sweep node, or more than the run limit).
 
@@ -101,7 +102,11 @@ fn valid_study() -> Value {
 fn study_of(v: &Value) {
     if let Ok(spec) = serde_json::from_value::<StudySpec>(v.clone()) {
         let base = if spec.model.is_object() { spec.model.clone() } else { model() };
-        let _ = Study::from_spec(spec, &base);
+        if let Ok(study) = Study::from_spec(spec, &base)
+            && let Some(run) = study.runs.first()
+        {
+            let _ = run.params.validate();
+        }
     }
 }
 
@@ -157,6 +162,8 @@ proptest! {
         let mut v = model();
         let _ = model_file::apply_overrides(&mut v, &[format!("{p}={val}")]);
         let _ = model_file::apply_overrides(&mut v, &[format!("train.speed={val}")]);
-        let _ = ModelParams::from_json_value(&v);
+        if let Ok(m) = ModelParams::from_json_value(&v) {
+            let _ = m.validate();
+        }
     }
 }

@@ -163,7 +163,7 @@ impl ContactParams {
 fn at_least(ck: &mut Checker, path: &str, value: f64, min: f64, unit: &str) {
     if !(value.is_finite() && value >= min) {
         let c = format!("must be a finite number >= {min:e} {unit} (1 cm of compression under a 100 kN wheel)");
-        ck.push(path, &c, value);
+        ck.push(path, &c, crate::error::compact(value));
     }
 }
 

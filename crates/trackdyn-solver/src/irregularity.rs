@@ -268,7 +268,7 @@ impl Irregularity {
                     ck.push(
                         &at("depth"),
                         &format!("must be at most {MAX_IRREGULARITY} m (docs/irregularity.md)"),
-                        depth,
+                        compact(*depth),
                     );
                 }
                 ck.positive(&at("length"), *length);
@@ -455,7 +455,7 @@ fn profile_kind(
     };
     if let Some(z) = p.z.iter().find(|z| z.abs() > MAX_IRREGULARITY) {
         let c = format!("{quoted}: z_m must be at most {MAX_IRREGULARITY} m in magnitude (docs/irregularity.md)");
-        ck.push(path, &c, z);
+        ck.push(path, &c, compact(*z));
         return None;
     }
     Some(Kind::Profile { x: p.x.clone(), z: p.z.clone() })
