@@ -71,7 +71,7 @@ fn automatic_time_step_converged_to_one_percent() {
 /// outside.
 #[test]
 fn contact_step_on_a_foundation_track_resolves_wheel_against_rail_mass() {
-    let (ei, m, k_f, k_h, m_w) = (1.26e7, 60.0, 1.0e8, 1.0e9, 1780.0);
+    let (ei, m, k_f, k_h, m_w): (f64, f64, f64, f64, f64) = (1.26e7, 60.0, 1.0e8, 1.0e9, 1780.0);
     let v = serde_json::json!({
         "track": {"length": 30.0, "rail": {"bending_stiffness": ei, "mass_per_length": m},
                   "foundation": {"stiffness": k_f, "damping": 0.0}},
