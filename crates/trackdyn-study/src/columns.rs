@@ -14,8 +14,6 @@ use arrow_array::types::{Float32Type, Float64Type, Int32Type, Int64Type, UInt32T
 use arrow_array::{Array, ArrayRef};
 use arrow_schema::DataType;
 
-use crate::parquet_file::{self, TableError};
-
 /// A column asked for that the table does not have, or not as numbers.
 #[derive(Debug, thiserror::Error)]
 pub enum ColumnError {
@@ -107,9 +105,11 @@ pub struct Table {
 }
 
 impl Table {
-    /// Read the whole file (through the study crate's shared Parquet reader).
-    pub fn read(path: &Path) -> Result<Table, TableError> {
-        let t = parquet_file::read(path)?;
+    /// Read the whole file (through the study crate's shared Parquet reader): a
+    /// `runs.parquet` of an output directory only when it is finished and has the digest its
+    /// manifest records ([`crate::outdir::read_table`]).
+    pub fn read(path: &Path) -> Result<Table, crate::outdir::DirError> {
+        let t = crate::outdir::read_table(path)?;
         let mut columns: Vec<Column> = t
             .schema
             .fields()

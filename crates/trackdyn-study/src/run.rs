@@ -51,7 +51,10 @@ pub fn hash_text(s: &str) -> u64 {
 /// The canonical form of a model value: typed, every default written out, fields in the
 /// order of the Rust types.
 pub fn canonical_model(v: &Value) -> Result<(ModelParams, Value), SolverError> {
-    let p = ModelParams::from_json_value(v)?;
+    let mut p = ModelParams::from_json_value(v)?;
+    // The profile file loaded into the parameters (crate::profile); its points are not part
+    // of the canonical value.
+    crate::profile::load_into(&mut p);
     let c = serde_json::to_value(&p).map_err(|e| SolverError::Format(e.to_string()))?;
     Ok((p, c))
 }

@@ -131,6 +131,13 @@ pub fn run_refined(
             current.runs.push(r);
         }
         let set_aside = std::mem::take(&mut s.set_aside);
+        // The last round's table is not the study's: a stop during this round must leave no
+        // final-looking table (the manifest records none either until the round ends).
+        match std::fs::remove_file(&s.table) {
+            Ok(()) => {}
+            Err(e) if e.kind() == std::io::ErrorKind::NotFound => {}
+            Err(e) => return Err(crate::outdir::DirError::Io { path: s.table.clone(), source: e }.into()),
+        }
         s = run_study(&current, dir, opts, progress)?;
         s.set_aside.splice(0..0, set_aside);
         ran += s.ran;
