@@ -1,9 +1,9 @@
 #!/usr/bin/env bash
 # One shard of a trackdyn study, as one task of a Slurm job array.
 #
-#   sbatch --array=0-$((N-1)) --cpus-per-task=C scripts/cluster/slurm-array.sh STUDY OUTDIR
+#   sbatch --array=0-$((N-1)) --cpus-per-task=C scripts/cluster/slurm-array.sh STUDY OUTDIR [--set PATH=VALUE]...
 #
-# Task K of N runs `trackdyn run STUDY --shard K/N --out OUTDIR/shard-K --jobs C`. N is the
+# Task K of N runs `trackdyn run STUDY --shard K/N --out OUTDIR/shard-K --jobs C [--set ...]`. N is the
 # number of tasks in the array (SLURM_ARRAY_TASK_COUNT), K the task's index
 # (SLURM_ARRAY_TASK_ID), so the array must be exactly 0..N-1 (a throttle such as `%4` is fine).
 # To rerun some shards only, give N in TRACKDYN_SHARDS and list them:
@@ -22,9 +22,16 @@ die() {
     exit 2
 }
 
-[[ $# -eq 2 ]] || die "usage: sbatch --array=0-\$((N-1)) slurm-array.sh STUDY OUTDIR (got $# arguments)"
+[[ $# -ge 2 ]] || die "usage: sbatch --array=0-\$((N-1)) slurm-array.sh STUDY OUTDIR [--set PATH=VALUE]... (got $# arguments)"
 study=$1
 outdir=$2
+shift 2
+sets=()
+while [[ $# -gt 0 ]]; do
+    [[ $1 == --set && $# -ge 2 ]] || die "after STUDY OUTDIR only --set PATH=VALUE may follow, got '$1'"
+    sets+=(--set "$2")
+    shift 2
+done
 [[ -n ${SLURM_ARRAY_TASK_ID:-} && -n ${SLURM_ARRAY_TASK_COUNT:-} ]] ||
     die "SLURM_ARRAY_TASK_ID/SLURM_ARRAY_TASK_COUNT are not set: submit with sbatch --array=0-\$((N-1))"
 k=$SLURM_ARRAY_TASK_ID
@@ -50,7 +57,7 @@ echo "slurm-array.sh: job ${SLURM_ARRAY_JOB_ID:-?} task $k/$n on $(hostname -s),
 # merge (afterok), so the task succeeds with a warning. Any other failure (exit 2: a bad study
 # file, a foreign output directory, ...) fails the task.
 rc=0
-"$trackdyn" run "$study" --shard "$k/$n" --out "$outdir/shard-$k" --jobs "$jobs" || rc=$?
+"$trackdyn" run "$study" --shard "$k/$n" --out "$outdir/shard-$k" --jobs "$jobs" "${sets[@]}" || rc=$?
 if [[ $rc -eq 1 ]]; then
     echo "slurm-array.sh: shard $k/$n done with failed runs (status=failed rows in its table)" >&2
     exit 0

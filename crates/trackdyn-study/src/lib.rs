@@ -22,6 +22,7 @@ pub mod path;
 pub mod provenance;
 pub mod refine;
 pub mod runner;
+pub mod set_block;
 pub mod shard;
 pub mod spec;
 pub mod strict_json;

@@ -68,6 +68,16 @@ pub enum ModelFileError {
     /// A `--set` override is malformed or names an unknown path.
     #[error("--set {0}")]
     Override(String),
+    /// An entry of a study's `set` block cannot be applied.
+    #[error("{path}: set.{key}: {msg}")]
+    Set {
+        /// The study file.
+        path: PathBuf,
+        /// The entry's key, a dotted path.
+        key: String,
+        /// Why it cannot be applied.
+        msg: String,
+    },
     /// The model is invalid.
     #[error("{path}: {error}")]
     Model {
@@ -115,7 +125,7 @@ fn line_column(text: &str, offset: usize) -> (usize, usize) {
 const MAX_REFERENCES: usize = 16;
 
 /// The model JSON of a file: a model file as is, or a study file's `model` (inline object, or
-/// a path relative to the study file).
+/// a path relative to the study file) with the study's `set` block applied.
 pub fn model_value(p: &Path) -> Result<Value, ModelFileError> {
     model_value_in(p, &mut Vec::new())
 }
@@ -141,7 +151,15 @@ fn referenced_path(study_file: &Path, real: &Path, reference: &str) -> Result<Pa
     if rel.has_root() || rel.is_absolute() {
         return Err(bad(format!("must be a path relative to the study file, got the absolute path `{reference}`")));
     }
-    Ok(real.parent().unwrap_or(Path::new("/")).join(rel))
+    let dir = real.parent().unwrap_or(Path::new("/"));
+    let target = dir.join(rel);
+    if !target.exists() {
+        return Err(bad(format!(
+            "no model file `{reference}`: the path is relative to the study file, so it names {}",
+            target.display()
+        )));
+    }
+    Ok(target)
 }
 
 fn model_value_in(p: &Path, chain: &mut Vec<PathBuf>) -> Result<Value, ModelFileError> {
@@ -160,14 +178,22 @@ fn model_value_in(p: &Path, chain: &mut Vec<PathBuf>) -> Result<Value, ModelFile
         resolve_files(&mut v, dir);
         return Ok(v);
     }
-    match v.get("model") {
-        Some(Value::Object(_)) => Ok(inline_model(&v["model"], dir)),
+    let mut model = match v.get("model") {
+        Some(Value::Object(_)) => inline_model(&v["model"], dir),
         Some(Value::String(rel)) => {
             let target = referenced_path(p, &real, rel)?;
-            model_value_in(&target, chain)
+            model_value_in(&target, chain)?
         }
-        _ => Err(ModelFileError::NotAModel(p.to_path_buf())),
+        _ => return Err(ModelFileError::NotAModel(p.to_path_buf())),
+    };
+    if let Some(Value::Object(set)) = v.get("set") {
+        crate::set_block::apply(&mut model, set).map_err(|(key, e)| ModelFileError::Set {
+            path: p.to_path_buf(),
+            key,
+            msg: e.to_string(),
+        })?;
     }
+    Ok(model)
 }
 
 /// Make the files a model names (`track.irregularity.file`) relative to `dir`, the real
@@ -190,17 +216,13 @@ pub fn inline_model(model: &Value, dir: &Path) -> Value {
     m
 }
 
-/// The model with every default written out (optional fields as nulls), as JSON: the
-/// reference for valid paths.
-pub fn with_defaults(v: &Value) -> Option<Value> {
-    let m = ModelParams::from_json_value(v).ok()?;
-    serde_json::to_value(m).ok()
-}
+pub use crate::path::with_defaults;
 
 /// Apply `PATH=VALUE` overrides; VALUE is JSON (`37`, `true`, `null`, `"x"`) or a bare string.
 pub fn apply_overrides(v: &mut Value, sets: &[String]) -> Result<(), ModelFileError> {
-    let reference = with_defaults(v).unwrap_or_else(|| v.clone());
     for s in sets {
+        // Each override sees the ones before it: `track.irregularity={...}` then a field of it.
+        let reference = with_defaults(v).unwrap_or_else(|| v.clone());
         let (p, val) =
             s.split_once('=').ok_or_else(|| ModelFileError::Override(format!("`{s}`: expected PATH=VALUE")))?;
         let val = override_value(p.trim(), val)?;

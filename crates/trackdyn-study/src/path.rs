@@ -8,12 +8,27 @@ use serde_json::Value;
 
 /// A path that does not name a field of the model.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
-#[error("unknown parameter path `{path}`{}", suggestion_text(.suggestions))]
+#[error("{}", describe(self))]
 pub struct PathError {
     /// The path as given.
     pub path: String,
     /// The closest valid paths, best first.
     pub suggestions: Vec<String>,
+    /// The optional object on the way to `path` that the model leaves out (`track.irregularity`
+    /// for `track.irregularity.seed`), when that is why the path does not exist.
+    pub absent: Option<String>,
+}
+
+fn describe(e: &PathError) -> String {
+    match &e.absent {
+        Some(obj) => format!(
+            "`{}` is a field of `{obj}`, an optional object the base model does not have: give `{obj}` \
+             first, whole, in the study's `set` block (`\"set\": {{\"{obj}\": {{...}}}}`) or with \
+             `--set '{obj}={{...}}'` (a JSON object), then its fields can be swept or set",
+            e.path
+        ),
+        None => format!("unknown parameter path `{}`{}", e.path, suggestion_text(&e.suggestions)),
+    }
 }
 
 fn suggestion_text(s: &[String]) -> String {
@@ -85,6 +100,13 @@ pub fn leaf_paths(v: &Value) -> Vec<String> {
     out
 }
 
+/// The model with every default written out (optional fields as nulls), as JSON: the
+/// reference for valid paths.
+pub fn with_defaults(v: &Value) -> Option<Value> {
+    let m = trackdyn_solver::ModelParams::from_json_value(v).ok()?;
+    serde_json::to_value(m).ok()
+}
+
 /// The value at `path`, if it exists.
 pub fn get<'a>(root: &'a Value, path: &str) -> Option<&'a Value> {
     let mut cur = root;
@@ -101,10 +123,10 @@ pub fn get<'a>(root: &'a Value, path: &str) -> Option<&'a Value> {
 /// every default filled in, so that an optional field left out of the file can still be
 /// set). Errors suggest the nearest valid paths.
 pub fn set(root: &mut Value, reference: &Value, path: &str, value: Value) -> Result<(), PathError> {
-    let err = || PathError { path: path.to_string(), suggestions: suggest(path, reference) };
+    let err = || PathError { path: path.to_string(), suggestions: suggest(path, reference), absent: None };
     let segs = parse(path).ok_or_else(err)?;
     if get(root, path).is_none() && get(reference, path).is_none() {
-        return Err(err());
+        return Err(PathError { absent: absent_object(root, reference, path), ..err() });
     }
     let mut cur = root;
     let n = segs.len();
@@ -133,9 +155,45 @@ pub fn set(root: &mut Value, reference: &Value, path: &str, value: Value) -> Res
     Ok(())
 }
 
-/// The valid paths closest to `path`, at most three, closest first: see [`nearest`].
+/// The shortest proper prefix of `path` that names an optional object `root` leaves out: absent
+/// or null there, and in `reference` (the model with its defaults) null or a default with no
+/// fields but its tag (the rigid `train.contact`, `{"law": "rigid"}`): the reason a field
+/// inside it is not found.
+fn absent_object(root: &Value, reference: &Value, path: &str) -> Option<String> {
+    let segs = parse(path)?;
+    let mut prefix = String::new();
+    for s in &segs[..segs.len().saturating_sub(1)] {
+        match s {
+            Seg::Key(k) if prefix.is_empty() => prefix.push_str(k),
+            Seg::Key(k) => prefix = format!("{prefix}.{k}"),
+            Seg::Index(i) => prefix = format!("{prefix}[{i}]"),
+        }
+        let bare = |v: &Value| match v {
+            Value::Null => true,
+            Value::Object(o) => o.len() == 1 && o.keys().all(|k| k == "law" || k == "kind"),
+            _ => false,
+        };
+        let left_out = get(root, &prefix).is_none_or(Value::is_null);
+        if left_out && get(reference, &prefix).is_some_and(bare) {
+            return Some(prefix);
+        }
+    }
+    None
+}
+
+/// The valid paths closest to `path`, at most three, closest first: see [`nearest`]. The
+/// candidates are the leaves, then the objects (`train.contact`, which a `set` gives whole).
 pub fn suggest(path: &str, reference: &Value) -> Vec<String> {
-    let cands = leaf_paths(reference);
+    let mut cands = leaf_paths(reference);
+    for leaf in leaf_paths(reference) {
+        let mut p = leaf.as_str();
+        while let Some(at) = p.rfind(['.', '[']) {
+            p = &p[..at];
+            if !cands.iter().any(|c| c == p) {
+                cands.push(p.to_string());
+            }
+        }
+    }
     let names: Vec<&str> = cands.iter().map(String::as_str).collect();
     nearest(path, &names).into_iter().map(str::to_string).collect()
 }
@@ -185,6 +243,30 @@ mod tests {
         // A last segment misspelt under the right parent still finds it.
         assert_eq!(nearest("solver.spectral_radus", &names), ["solver.spectral_radius"]);
         assert!(nearest("xyz", &names).is_empty());
+    }
+
+    #[test]
+    fn a_field_of_an_absent_optional_object_says_how_to_give_it() {
+        let mut v = json!({"track": {"length": 6.0}, "train": {"speed": 1.0}});
+        let r = json!({"track": {"length": 6.0, "irregularity": null}, "train": {"speed": 1.0}});
+        let e = set(&mut v, &r, "track.irregularity.seed", json!(3)).unwrap_err();
+        assert_eq!(e.absent.as_deref(), Some("track.irregularity"));
+        let msg = e.to_string();
+        assert!(msg.contains("`track.irregularity.seed` is a field of `track.irregularity`"), "{msg}");
+        assert!(msg.contains(r#""set": {"track.irregularity": {...}}"#) && msg.contains("--set"), "{msg}");
+        assert!(!msg.contains("did you mean"), "{msg}");
+        // The object itself can be given whole, and then its fields exist.
+        set(&mut v, &r, "track.irregularity", json!({"kind": "random", "seed": 0})).unwrap();
+        set(&mut v, &r, "track.irregularity.seed", json!(3)).unwrap();
+        assert_eq!(get(&v, "track.irregularity.seed"), Some(&json!(3)));
+        // A tagged object whose default has no fields (the rigid contact) counts as absent.
+        let rigid = json!({"train": {"speed": 1.0, "contact": {"law": "rigid"}}});
+        let e = set(&mut v, &rigid, "train.contact.wheel_radius", json!(0.43)).unwrap_err();
+        assert_eq!(e.absent.as_deref(), Some("train.contact"));
+        // A misspelt field of an object that exists is still a typo with a suggestion.
+        let e = set(&mut v, &r, "track.lenght", json!(3)).unwrap_err();
+        assert_eq!(e.absent, None);
+        assert!(e.to_string().contains("did you mean `track.length`"), "{e}");
     }
 
     #[test]

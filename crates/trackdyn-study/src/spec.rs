@@ -34,6 +34,14 @@ pub struct StudySpec {
     /// model file relative to the study file.
     #[schemars(schema_with = "model_ref_schema")]
     pub model: Value,
+    /// Overrides of the base model, applied before the sweep in the order written: dotted
+    /// paths (as in a sweep) to values in the field's type and unit, e.g.
+    /// `{"train.contact": {"law": "hertz", "wheel_radius": 0.43}, "track.pads.damping": 2e4}`.
+    /// An optional object the model leaves out (`train.contact`, `track.irregularity`) is given
+    /// whole, and its fields can then be swept. The runs get the ids they would have if the
+    /// model file held these values; `--set` overrides apply after these.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub set: Option<serde_json::Map<String, Value>>,
     /// The parameters to vary. Omit for a single run of the base model.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub sweep: Option<SweepSpec>,

@@ -148,16 +148,27 @@ impl Study {
             }
         };
         let mut model = model;
+        let mut spec = spec;
+        if let Some(set) = spec.set.take() {
+            crate::set_block::apply(&mut model, &set)
+                .map_err(|(key, e)| invalid(format!("{}: set.{key}", file.display()), e.to_string()))?;
+        }
         model_file::apply_overrides(&mut model, sets)?;
         Study::from_spec(spec, &model)
     }
 
-    /// Check and expand a study whose base model is `model`.
+    /// Check and expand a study whose base model is `model`, with the spec's `set` block
+    /// applied to it. The resolved spec holds the model with the block applied, and no block.
     pub fn from_spec(mut spec: StudySpec, model: &Value) -> Result<Study, StudyError> {
         if spec.name.trim().is_empty() {
             return Err(invalid("name", "must not be empty"));
         }
-        let (_, base) = canonical_model(model).map_err(|e| invalid("model", e.to_string()))?;
+        let mut model = model.clone();
+        if let Some(set) = spec.set.take() {
+            crate::set_block::apply(&mut model, &set)
+                .map_err(|(key, e)| invalid(format!("set.{key}"), e.to_string()))?;
+        }
+        let (_, base) = canonical_model(&model).map_err(|e| invalid("model", e.to_string()))?;
         let mut parameters: Vec<Parameter> = Vec::new();
         let assignments = match &spec.sweep {
             None => vec![Vec::new()],
@@ -577,6 +588,7 @@ mod tests {
             name: "t".into(),
             description: None,
             model: Value::Null,
+            set: None,
             sweep: Some(sweep),
             outputs: None,
             refine: None,

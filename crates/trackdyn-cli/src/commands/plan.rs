@@ -12,7 +12,7 @@ use trackdyn_study::{Shard, Study};
 /// recorded as failed by `trackdyn run`) and make the exit code 1.
 #[derive(clap::Args)]
 pub struct Args {
-    /// Study file (JSON).
+    /// Study file (JSON, or TOML when it ends in `.toml`).
     study: PathBuf,
     /// Print JSON (with every run's id and values) instead of text.
     #[arg(long)]
@@ -20,11 +20,16 @@ pub struct Args {
     /// Count the runs of shard K of N too.
     #[arg(long, value_name = "K/N")]
     shard: Option<Shard>,
+    /// Override a parameter of the base model by dotted path, as `trackdyn run --set` does
+    /// (after the study's `set` block), e.g. `--set track.pads.damping=2e4` or `--set
+    /// 'train.contact={"law": "hertz", "wheel_radius": 0.43}'`. Repeatable.
+    #[arg(long = "set", value_name = "PATH=VALUE")]
+    sets: Vec<String>,
 }
 
 /// Run the command.
 pub fn run(a: Args) -> anyhow::Result<ExitCode> {
-    let study = Study::load(&a.study)?;
+    let study = Study::load_with(&a.study, &a.sets)?;
     let invalid = study.invalid_runs();
     let shard_runs = a.shard.map(|s| s.select(&study));
     if a.json {

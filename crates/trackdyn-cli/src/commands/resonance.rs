@@ -13,7 +13,7 @@ use trackdyn_study::model_file;
 /// beside the pad-passing harmonics V = L_spr·f/n, for n = 1, 2, 3.
 #[derive(clap::Args)]
 pub struct Args {
-    /// Model or study file (JSON).
+    /// Model or study file (JSON, or TOML when it ends in `.toml`).
     file: PathBuf,
     /// Override a parameter by dotted path. Repeatable.
     #[arg(long = "set", value_name = "PATH=VALUE")]

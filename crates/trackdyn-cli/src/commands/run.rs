@@ -23,7 +23,7 @@ use crate::progress::Reporter;
 /// checkpointed stays).
 #[derive(clap::Args)]
 pub struct Args {
-    /// Study file (JSON).
+    /// Study file (JSON, or TOML when it ends in `.toml`).
     study: PathBuf,
     /// Output directory. Default: results/<study name> (when the name is a plain file name).
     #[arg(long, short, value_name = "DIR")]
@@ -43,8 +43,10 @@ pub struct Args {
     /// Longest time [s] completed runs wait before they are checkpointed.
     #[arg(long, value_name = "SECONDS", default_value_t = 5.0, allow_negative_numbers = true)]
     checkpoint_interval: f64,
-    /// Override a parameter of the base model by dotted path, e.g. `--set
-    /// track.pads.damping=2e4`. Repeatable.
+    /// Override a parameter of the base model by dotted path, after the study's `set` block:
+    /// VALUE is JSON (a number, `true`, `null`, a quoted string, an object) or else a bare
+    /// string, e.g. `--set track.pads.damping=2e4` or `--set 'train.contact={"law": "hertz",
+    /// "wheel_radius": 0.43}'`. Repeatable.
     #[arg(long = "set", value_name = "PATH=VALUE")]
     sets: Vec<String>,
     /// Print a JSON summary on stdout: study, runs, ok, failed, skipped, ran, wall time, table.
@@ -148,8 +150,9 @@ pub fn run(a: Args) -> anyhow::Result<ExitCode> {
         );
     }
     if s.failed > 0 {
+        let (noun, pronoun) = if s.failed == 1 { ("run", "it") } else { ("runs", "them") };
         eprintln!(
-            "{} runs failed: their messages are in the `error` column; rerun with --retry-failed to try them again",
+            "{} {noun} failed: the messages are in the `error` column; rerun with --retry-failed to try {pronoun} again",
             s.failed
         );
         return Ok(ExitCode::from(1));

@@ -15,7 +15,7 @@ use trackdyn_study::model_file;
 /// come `run_id` (the id a study gives this model) and `parameters` (the --set overrides).
 #[derive(clap::Args)]
 pub struct Args {
-    /// Model or study file (JSON).
+    /// Model or study file (JSON, or TOML when it ends in `.toml`).
     file: PathBuf,
     /// Override a parameter by dotted path, e.g. `--set train.speed=37`. Repeatable.
     #[arg(long = "set", value_name = "PATH=VALUE")]
