@@ -14,7 +14,7 @@ use arrow_schema::{DataType, Field, Schema};
 use parquet::arrow::ArrowWriter;
 use serde_json::{Value, json};
 use trackdyn_study::parquet_file::{self, digest};
-use trackdyn_study::runner::{Progress, Silent};
+use trackdyn_study::runner::{Batch, Progress, Silent};
 use trackdyn_study::table::Store;
 use trackdyn_study::{RunOptions, Shard, Study, StudySpec, merge, run_study};
 
@@ -275,8 +275,8 @@ struct StopAfter {
 }
 
 impl Progress for StopAfter {
-    fn start(&mut self, _: usize, _: usize) {}
-    fn advance(&mut self, _: bool) {
+    fn start(&mut self, _: &Batch) {}
+    fn advance(&mut self, _: bool, _: u64) {
         self.seen += 1;
         if self.seen == self.n {
             self.flag.store(true, Ordering::Relaxed);

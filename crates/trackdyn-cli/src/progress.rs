@@ -2,101 +2,162 @@
 //! (not a terminal, or `TERM` unset or `dumb`, where indicatif draws nothing) a plain line at
 //! the start and every [`LINE_INTERVAL`]; nothing with `--quiet`.
 //!
-//! The bar counts the runs of this invocation only (runs already done by an earlier one are
-//! named in its prefix), so its rate and ETA are those of this invocation, not inflated by a
-//! resume; with nothing left to run it is not drawn at all.
+//! The bar is one line that never wraps: its label (the study, or the `refine` round) is the
+//! part that gives way, truncated to what the terminal's width leaves after the fixed-width
+//! parts (elapsed time, a 16-column bar, runs done / to do and failures, ETA). It counts the
+//! runs of this batch only (runs already done by an earlier invocation are named in the label,
+//! never appended to it), and its fill and ETA are weighted by each run's time steps, not by
+//! the number of runs: the runner starts the longest runs first, so a count of runs would make
+//! the early ETA far too long. With nothing left to run it is not drawn at all.
 
 use std::io::IsTerminal;
 use std::time::{Duration, Instant};
 
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
-use trackdyn_study::Progress;
+use trackdyn_study::{Batch, Progress};
 
 /// Interval of the summary lines when stderr is not a terminal.
 pub const LINE_INTERVAL: Duration = Duration::from_secs(10);
 
+/// The bar's line: the label fills what is left of the width and is cut first.
+const TEMPLATE: &str = "{wide_msg} {elapsed_precise} {bar:16} {prefix} ETA {eta_precise}";
+
 /// The progress display of `trackdyn run`.
 pub enum Reporter {
     /// On a terminal.
-    Bar { bar: ProgressBar, failed: usize },
+    Bar {
+        /// The bar; its length and position are time steps.
+        bar: ProgressBar,
+        /// The study's label.
+        label: String,
+        /// This batch's counts.
+        count: Count,
+        /// Whether it draws on stderr (a batch with nothing to run hides it).
+        draws: bool,
+    },
     /// Periodic lines.
-    Lines { label: String, total: usize, done: usize, failed: usize, start: Instant, last: Instant, resumed: usize },
+    Lines {
+        /// The study's label.
+        label: String,
+        /// This batch's counts.
+        count: Count,
+        /// When the last line was printed.
+        last: Instant,
+    },
     /// Nothing.
     Quiet,
+}
+
+/// The counts of one batch.
+#[derive(Debug, Clone)]
+pub struct Count {
+    /// Runs to run in this batch.
+    pub runs: usize,
+    /// Of those, finished.
+    pub done: usize,
+    /// Of those, failed.
+    pub failed: usize,
+    /// Time steps of the runs to run.
+    pub steps: u64,
+    /// Time steps of the finished runs.
+    pub steps_done: u64,
+    /// When the batch started.
+    pub start: Instant,
+}
+
+impl Count {
+    fn new(batch: &Batch) -> Count {
+        let runs = batch.total.saturating_sub(batch.done);
+        Count { runs, done: 0, failed: 0, steps: batch.steps.iter().sum(), steps_done: 0, start: Instant::now() }
+    }
+
+    fn advance(&mut self, ok: bool, steps: u64) {
+        self.done += 1;
+        self.failed += usize::from(!ok);
+        self.steps_done += steps;
+    }
+
+    /// Runs done / to do and failures, e.g. `3/6 runs, 0 failed`.
+    pub fn runs_text(&self) -> String {
+        let noun = if self.runs == 1 { "run" } else { "runs" };
+        format!("{}/{} {noun}, {} failed", self.done, self.runs, self.failed)
+    }
+
+    /// Seconds left at the rate of the time steps done so far; `None` before any.
+    pub fn eta_s(&self) -> Option<f64> {
+        let elapsed = self.start.elapsed().as_secs_f64();
+        (self.steps_done > 0)
+            .then(|| self.steps.saturating_sub(self.steps_done) as f64 * elapsed / self.steps_done as f64)
+    }
+}
+
+/// What the batch is, e.g. `fig67: 141 runs`, `fig67: 125 runs (16 of 141 done before)`,
+/// `refine round 2: 6 runs (fig67)`.
+pub fn batch_label(label: &str, batch: &Batch) -> String {
+    let runs = batch.total.saturating_sub(batch.done);
+    let noun = if runs == 1 { "run" } else { "runs" };
+    if batch.round > 0 {
+        format!("refine round {}: {runs} {noun} ({label})", batch.round)
+    } else if batch.done > 0 {
+        format!("{label}: {runs} {noun} ({} of {} done before)", batch.done, batch.total)
+    } else {
+        format!("{label}: {runs} {noun}")
+    }
 }
 
 impl Reporter {
     /// A bar or lines, by whether stderr is a terminal; nothing when `quiet`.
     pub fn new(label: &str, quiet: bool) -> Reporter {
+        let empty = Batch { total: 0, done: 0, round: 0, steps: &[] };
         if quiet {
             Reporter::Quiet
         } else if draws_bar(std::io::stderr().is_terminal(), std::env::var("TERM").ok().as_deref()) {
             let bar = ProgressBar::with_draw_target(Some(0), ProgressDrawTarget::stderr());
-            let style = ProgressStyle::with_template(
-                "{prefix} [{elapsed_precise}] {wide_bar} {pos}/{len} runs, {msg} {per_sec} ETA {eta}",
-            )
-            .unwrap_or_else(|_| ProgressStyle::default_bar());
+            let style = ProgressStyle::with_template(TEMPLATE).unwrap_or_else(|_| ProgressStyle::default_bar());
             bar.set_style(style);
-            bar.set_prefix(label.to_string());
-            bar.set_message("0 failed,");
-            Reporter::Bar { bar, failed: 0 }
+            Reporter::Bar { bar, label: label.to_string(), count: Count::new(&empty), draws: true }
         } else {
-            let now = Instant::now();
-            Reporter::Lines {
-                label: label.to_string(),
-                total: 0,
-                done: 0,
-                failed: 0,
-                start: now,
-                last: now,
-                resumed: 0,
-            }
+            Reporter::Lines { label: label.to_string(), count: Count::new(&empty), last: Instant::now() }
         }
     }
 }
 
 impl Progress for Reporter {
-    fn start(&mut self, total: usize, done: usize) {
+    fn start(&mut self, batch: &Batch) {
         match self {
-            Reporter::Bar { bar, .. } => {
-                let pending = total.saturating_sub(done);
-                if pending == 0 {
-                    bar.set_draw_target(ProgressDrawTarget::hidden());
-                }
-                if done > 0 {
-                    bar.set_prefix(format!("{} ({done} of {total} already done)", bar.prefix()));
-                }
-                bar.set_length(pending as u64);
-                bar.set_position(0);
+            Reporter::Bar { bar, label, count, draws } => {
+                *count = Count::new(batch);
+                let target =
+                    if *draws && count.runs > 0 { ProgressDrawTarget::stderr() } else { ProgressDrawTarget::hidden() };
+                bar.set_draw_target(target);
+                bar.set_message(batch_label(label, batch));
+                bar.set_prefix(count.runs_text());
+                bar.set_length(count.steps.max(1));
                 bar.reset();
+                bar.enable_steady_tick(Duration::from_secs(1));
             }
-            Reporter::Lines { total: t, done: d, resumed, label, .. } => {
-                *t = total;
-                *d = done;
-                *resumed = done;
-                eprintln!("{label}: {total} runs, {done} already done");
+            Reporter::Lines { label, count, last } => {
+                *count = Count::new(batch);
+                *last = Instant::now();
+                eprintln!("{}", batch_label(label, batch));
             }
             Reporter::Quiet => {}
         }
     }
 
-    fn advance(&mut self, ok: bool) {
+    fn advance(&mut self, ok: bool, steps: u64) {
         match self {
-            Reporter::Bar { bar, failed } => {
-                if !ok {
-                    *failed += 1;
-                    bar.set_message(format!("{failed} failed,"));
-                }
-                bar.inc(1);
+            Reporter::Bar { bar, count, .. } => {
+                count.advance(ok, steps);
+                bar.set_prefix(count.runs_text());
+                bar.inc(steps);
             }
-            Reporter::Lines { label, total, done, failed, start, last, resumed } => {
-                *done += 1;
-                *failed += usize::from(!ok);
+            Reporter::Lines { label, count, last } => {
+                count.advance(ok, steps);
                 if last.elapsed() >= LINE_INTERVAL {
                     *last = Instant::now();
-                    let rate = (*done - *resumed) as f64 / start.elapsed().as_secs_f64().max(1e-9);
-                    let eta = (*total - *done) as f64 / rate.max(1e-9);
-                    eprintln!("{label}: {done}/{total} runs, {failed} failed, {rate:.2} runs/s, ETA {eta:.0} s");
+                    let eta = count.eta_s().map_or("?".to_string(), |s| format!("{s:.0} s"));
+                    eprintln!("{label}: {}, ETA {eta}", count.runs_text());
                 }
             }
             Reporter::Quiet => {}
@@ -105,6 +166,7 @@ impl Progress for Reporter {
 
     fn finish(&mut self) {
         if let Reporter::Bar { bar, .. } = self {
+            bar.disable_steady_tick();
             bar.finish_and_clear();
         }
     }
@@ -128,13 +190,49 @@ mod tests {
         assert!(!draws_bar(false, Some("xterm")));
     }
 
+    fn bar() -> Reporter {
+        let count = Count::new(&batch(0, 0, 0, &[]));
+        Reporter::Bar { bar: ProgressBar::hidden(), label: "fig67".into(), count, draws: false }
+    }
+
+    fn batch(total: usize, done: usize, round: u32, steps: &[u64]) -> Batch<'_> {
+        Batch { total, done, round, steps }
+    }
+
     #[test]
-    fn the_bar_counts_this_invocation_only() {
-        let mut r = Reporter::Bar { bar: ProgressBar::hidden(), failed: 0 };
-        r.start(10, 7);
-        r.advance(true);
-        let Reporter::Bar { bar, .. } = &r else { unreachable!() };
-        assert_eq!((bar.position(), bar.length()), (1, Some(3)));
-        assert!(bar.prefix().contains("7 of 10 already done"), "{}", bar.prefix());
+    fn the_bar_counts_this_batch_only_and_its_label_does_not_pile_up() {
+        let mut r = bar();
+        r.start(&batch(10, 7, 0, &[100, 100, 100]));
+        r.advance(true, 100);
+        let Reporter::Bar { bar: b, .. } = &r else { unreachable!() };
+        assert_eq!((b.position(), b.length()), (100, Some(300)));
+        assert_eq!(b.message(), "fig67: 3 runs (7 of 10 done before)");
+        assert_eq!(b.prefix(), "1/3 runs, 0 failed");
+        // The next batch (a refine round) replaces the label; nothing is appended to it.
+        r.start(&batch(16, 10, 2, &[50; 6]));
+        r.advance(false, 50);
+        let Reporter::Bar { bar: b, .. } = &r else { unreachable!() };
+        assert_eq!(b.message(), "refine round 2: 6 runs (fig67)");
+        assert_eq!(b.prefix(), "1/6 runs, 1 failed");
+        assert_eq!((b.position(), b.length()), (50, Some(300)));
+    }
+
+    #[test]
+    fn the_eta_is_weighted_by_steps() {
+        // The runner starts the longest runs first: one run of 900 steps done out of 1000
+        // steps in all leaves a ninth of the time spent so far, not the nine runs a count
+        // of runs would predict (nine times the time spent).
+        let mut c = Count::new(&batch(
+            10,
+            0,
+            0,
+            &[900, 100 / 9, 100 / 9, 100 / 9, 100 / 9, 100 / 9, 100 / 9, 100 / 9, 100 / 9, 100 / 9 + 1],
+        ));
+        assert_eq!(c.steps, 1000);
+        assert_eq!(c.eta_s(), None);
+        c.start = Instant::now() - Duration::from_secs(9);
+        c.advance(true, 900);
+        let eta = c.eta_s().unwrap();
+        assert!((eta - 1.0).abs() < 0.01, "{eta}");
     }
 }

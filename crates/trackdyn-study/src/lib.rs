@@ -31,7 +31,7 @@ pub mod table;
 
 pub use merge::merge;
 pub use refine::run_refined;
-pub use runner::{Progress, RunOptions, Summary, run_study};
+pub use runner::{Batch, Progress, RunOptions, Summary, run_study};
 pub use shard::Shard;
 pub use spec::StudySpec;
 pub use sweep::{RunId, Study, StudyError};

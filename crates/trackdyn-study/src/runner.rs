@@ -94,12 +94,26 @@ impl Default for RunOptions {
     }
 }
 
+/// What a batch is about to do, for a progress display.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Batch<'a> {
+    /// Runs in the batch (the shard's, or the study's).
+    pub total: usize,
+    /// Of those, the runs that already have a record (skipped).
+    pub done: usize,
+    /// The `refine` round of the runs to run now: 0 for the sweep's runs.
+    pub round: u32,
+    /// The time steps of each run to run now (0 for a run whose model does not validate: it
+    /// fails at once), the measure of how much of the batch is done.
+    pub steps: &'a [u64],
+}
+
 /// Told about the batch as it goes (called on the calling thread only).
 pub trait Progress {
-    /// `total` runs in the batch, of which `done` already have a record.
-    fn start(&mut self, total: usize, done: usize);
-    /// One more run finished.
-    fn advance(&mut self, ok: bool);
+    /// The batch starts.
+    fn start(&mut self, batch: &Batch);
+    /// One more run finished, a run of `steps` time steps (as [`Batch::steps`] gave it).
+    fn advance(&mut self, ok: bool, steps: u64);
     /// The batch is over.
     fn finish(&mut self);
 }
@@ -108,9 +122,22 @@ pub trait Progress {
 pub struct Silent;
 
 impl Progress for Silent {
-    fn start(&mut self, _: usize, _: usize) {}
-    fn advance(&mut self, _: bool) {}
+    fn start(&mut self, _: &Batch) {}
+    fn advance(&mut self, _: bool, _: u64) {}
     fn finish(&mut self) {}
+}
+
+/// A [`Progress`] with the steps of each pending run, by its index in the study.
+struct Tracker<'a> {
+    progress: &'a mut dyn Progress,
+    steps: std::collections::HashMap<usize, u64>,
+}
+
+impl Tracker<'_> {
+    fn advance(&mut self, run: usize, ok: bool) {
+        let steps = self.steps.get(&run).copied().unwrap_or(0);
+        self.progress.advance(ok, steps);
+    }
 }
 
 /// What a batch did.
@@ -201,19 +228,30 @@ pub fn execute_group(runs: &[&Run], mut done: impl FnMut(usize, Result<Results, 
 /// Estimated cost of a run [steps × DOFs]: its model is validated (a small part of a run); 0
 /// for one that does not validate (it fails at once).
 pub fn cost(run: &Run) -> f64 {
-    plan_entry(run).0
+    plan_entry(run).cost
 }
 
-/// A run's cost ([`cost`]) and the key of its track operator (`None` if it does not
-/// validate).
-fn plan_entry(run: &Run) -> (f64, Option<OperatorKey>) {
+/// What the runner knows of a run before running it.
+#[derive(Debug, Clone, Copy)]
+struct Entry {
+    /// Its cost ([`cost`]).
+    cost: f64,
+    /// The key of its track operator (`None` if it does not validate).
+    key: Option<OperatorKey>,
+    /// Its time steps (0 if it does not validate).
+    steps: u64,
+}
+
+fn plan_entry(run: &Run) -> Entry {
     std::panic::catch_unwind(AssertUnwindSafe(|| {
         let model = run.params.validate().ok()?;
-        Some((model.solver().steps() as f64 * model.track().ndof() as f64, Some(batch::operator_key(&model))))
+        let steps = model.solver().steps();
+        let cost = steps as f64 * model.track().ndof() as f64;
+        Some(Entry { cost, key: Some(batch::operator_key(&model)), steps: steps as u64 })
     }))
     .ok()
     .flatten()
-    .unwrap_or((0.0, None))
+    .unwrap_or(Entry { cost: 0.0, key: None, steps: 0 })
 }
 
 /// Split `entries` (cost, operator key; one per pending run) into groups of at most `width`
@@ -282,13 +320,12 @@ fn select(study: &Study, store: &Store, opts: &RunOptions) -> (Vec<usize>, Vec<u
 /// `halt`.
 fn work(
     study: &Study,
-    pending: &[usize],
+    (pending, entries): (&[usize], Vec<(f64, Option<OperatorKey>)>),
     width: usize,
     pool: &rayon::ThreadPool,
     halt: &(dyn Fn() -> bool + Sync),
     tx: mpsc::Sender<Finished>,
 ) {
-    let entries: Vec<_> = pool.install(|| pending.par_iter().map(|&i| plan_entry(&study.runs[i])).collect());
     let groups = plan_groups(&entries, width);
     drop(entries);
     let next = AtomicUsize::new(0);
@@ -314,7 +351,7 @@ fn collect(
     out: &OutDir,
     store: &mut Store,
     opts: &RunOptions,
-    progress: &mut dyn Progress,
+    progress: &mut Tracker,
     abort: &AtomicBool,
     rx: mpsc::Receiver<Finished>,
 ) -> Result<bool, RunError> {
@@ -332,7 +369,7 @@ fn collect(
                 Ok(results) => store.ok_record(id, &results, wall),
                 Err(e) => RunRecord { id, status: Status::Failed, error: Some(e), wall_time_s: wall, cells: vec![] },
             };
-            progress.advance(rec.status == Status::Ok);
+            progress.advance(i, rec.status == Status::Ok);
             buffer.push(rec);
         }
         if !stopping && opts.stop.as_ref().is_some_and(|s| s.load(Ordering::Relaxed)) {
@@ -373,23 +410,28 @@ pub fn run_study(
     let (mut store, set_aside) = load_parts(&out)?;
     let (selected, pending) = select(study, &store, opts);
     let skipped = selected.len() - pending.len();
-    progress.start(selected.len(), skipped);
     let jobs = opts.jobs.unwrap_or(0);
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(jobs)
         .thread_name(|i| format!("trackdyn-run-{i}"))
         .build()
         .map_err(|e| RunError::Pool { jobs, msg: e.to_string() })?;
+    let entries: Vec<Entry> = pool.install(|| pending.par_iter().map(|&i| plan_entry(&study.runs[i])).collect());
+    let steps: Vec<u64> = entries.iter().map(|e| e.steps).collect();
+    let round = pending.iter().map(|&i| study.runs[i].round).max().unwrap_or(0);
+    progress.start(&Batch { total: selected.len(), done: skipped, round, steps: &steps });
+    let mut tracker = Tracker { progress, steps: pending.iter().copied().zip(steps.iter().copied()).collect() };
+    let entries: Vec<(f64, Option<OperatorKey>)> = entries.into_iter().map(|e| (e.cost, e.key)).collect();
     let abort = AtomicBool::new(false);
     let (tx, rx) = mpsc::channel::<Finished>();
     let halt = || abort.load(Ordering::Relaxed) || opts.stop.as_ref().is_some_and(|s| s.load(Ordering::Relaxed));
     let collected = std::thread::scope(|scope| {
         let (pending, abort, pool, halt) = (&pending, &abort, &pool, &halt);
         let width = opts.lane_width();
-        scope.spawn(move || work(study, pending, width, pool, halt, tx));
-        collect(study, &out, &mut store, opts, progress, abort, rx)
+        scope.spawn(move || work(study, (pending, entries), width, pool, halt, tx));
+        collect(study, &out, &mut store, opts, &mut tracker, abort, rx)
     });
-    progress.finish();
+    tracker.progress.finish();
     let interrupted = collected?;
     let done = selected.iter().filter(|&&i| store.records.contains_key(&study.runs[i].id)).count();
     let failed = selected
