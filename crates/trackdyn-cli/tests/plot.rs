@@ -196,10 +196,10 @@ fn plot_svg_has_one_series_per_group_with_the_ok_points_labelled_axes_and_resona
 
     let texts = svg_texts(&svg);
     let has = |t: &str| texts.iter().any(|s| s.contains(t));
-    assert!(has("train.speed [m/s]"), "x label with unit: {texts:?}");
-    assert!(has("impact_factor [-]"), "y label, dimensionless: {texts:?}");
-    assert!(has("track.pads.stiffness = 1.177e8 N/m") && has("track.pads.stiffness = 2e8 N/m"), "legend: {texts:?}");
-    assert!(has("impact_factor vs train.speed"), "title: {texts:?}");
+    assert!(has("Train speed [m/s]"), "x label with unit: {texts:?}");
+    assert!(has("Impact factor [–]"), "y label, dimensionless: {texts:?}");
+    assert!(has("Pad stiffness = 1.177e8 N/m") && has("Pad stiffness = 2e8 N/m"), "legend: {texts:?}");
+    assert!(has("Impact factor vs train speed"), "title: {texts:?}");
     // Resonance speeds of the report's eq. 5–7 for each pad stiffness: the report gives 37.17,
     // 74.33, 111.50 m/s for its 1.177e8 N/m; the stiffer pads get their own (higher) speeds,
     // each line in the colour of its group's series.
@@ -208,8 +208,26 @@ fn plot_svg_has_one_series_per_group_with_the_ok_points_labelled_axes_and_resona
     assert_eq!(marker_labels, 6, "{texts:?}");
     let dashed = |c: &str| svg_lines_of_width_1(&svg).iter().filter(|s| s.as_str() == c).count();
     assert!(dashed("#0072B2") > 0 && dashed("#D55E00") > 0, "resonance lines in the series colours");
-    // 14 points per line: a dot at each.
-    assert_eq!(svg_circles(&svg), 28);
+    // 14 points per line: a marker at each, circles on the first line and squares on the
+    // second (and one of each on the legend's swatches); the first line solid, the second
+    // dashed, so that they stay apart in greyscale print.
+    assert_eq!(svg_circles(&svg), 14 + 1);
+    let squares = roxmltree::Document::parse(&svg)
+        .unwrap()
+        .descendants()
+        .filter(|n| n.has_tag_name("rect") && n.attribute("fill").is_some_and(|f| f.eq_ignore_ascii_case("#D55E00")))
+        .count();
+    assert!(squares >= 14 + 1, "{squares} orange squares");
+    assert_eq!(svg_dash_arrays(&svg), [None, Some("14.0 7.0".to_string())]);
+}
+
+/// The `stroke-dasharray` of each series polyline (stroke width 2), in order.
+fn svg_dash_arrays(svg: &str) -> Vec<Option<String>> {
+    let doc = roxmltree::Document::parse(svg).unwrap();
+    doc.descendants()
+        .filter(|n| n.has_tag_name("polyline") && n.attribute("stroke-width") == Some("2"))
+        .map(|n| n.attribute("stroke-dasharray").map(str::to_string))
+        .collect()
 }
 
 /// Stroke colours of the width-1 lines and polylines of an SVG (markers, dashes).
@@ -281,7 +299,7 @@ fn plot_legend_hides_no_point_units_engineering_and_log_axes() {
     let texts = svg_texts(&svg);
     let has = |t: &str| texts.iter().any(|s| s == t);
     // 1 km/h = 1/3.6 m/s: the report's 37.17 m/s is 133.8 km/h; forces in kN.
-    assert!(has("train.speed [km/h]") && has("contact_force_max [kN]") && has("n=1: 133.8 km/h"), "{texts:?}");
+    assert!(has("Train speed [km/h]") && has("Maximum contact force [kN]") && has("n=1: 133.8 km/h"), "{texts:?}");
     // The fixture's forces run from 105 to 175 kN: ticks in kN, not 1.2e5.
     assert!(texts.iter().any(|t| t == "120" || t == "120.0") && !texts.iter().any(|t| t.contains("e5")), "{texts:?}");
 
@@ -370,7 +388,7 @@ fn plot_puts_columns_of_different_units_into_stacked_panels() {
     assert_eq!(svg_series(&svg).len(), 2);
     let texts = svg_texts(&svg);
     assert!(
-        texts.iter().any(|t| t == "impact_factor [-]") && texts.iter().any(|t| t == "contact_force_max [N]"),
+        texts.iter().any(|t| t == "Impact factor [–]") && texts.iter().any(|t| t == "Maximum contact force [N]"),
         "{texts:?}"
     );
     assert!(!texts.iter().any(|t| t.starts_with("n=")), "--no-resonance: {texts:?}");
@@ -496,14 +514,14 @@ fn plot_history_draws_one_panel_per_unit_and_every_history() {
     let texts = svg_texts(&svg);
     // Axes by quantity and unit, the legend naming every column (its unit is on the axis).
     for label in [
-        "time [s]",
-        "deflection [m]",
-        "force [N]",
-        "acceleration [m/s²]",
-        "rail_deflection",
-        "wheel_0.contact_force",
-        "wheel_1.contact_force",
-        "vehicle_0.sprung_acceleration",
+        "Time [s]",
+        "Deflection [m]",
+        "Force [N]",
+        "Acceleration [m/s²]",
+        "Rail deflection",
+        "Contact force, wheel 0",
+        "Contact force, wheel 1",
+        "Sprung-mass acceleration, vehicle 0",
         "evaluation window of the maxima (train front)",
     ] {
         assert!(texts.iter().any(|t| t == label), "{label}: {texts:?}");
@@ -570,8 +588,8 @@ fn plot_history_of_a_real_simulation_keeps_its_extremes() {
     // Thinned to at most 3 points per pixel column (+1 for the last point) of the 1200 px image.
     assert!(series[0].1 > 100 && series[0].1 <= 3 * 1200 + 1, "{series:?}");
     let texts = svg_texts(&svg);
-    assert!(texts.iter().any(|t| t == "front_position [m]"), "{texts:?}");
-    assert!(texts.iter().any(|t| t == "rail_deflection"), "legend: {texts:?}");
+    assert!(texts.iter().any(|t| t == "Train front position [m]"), "{texts:?}");
+    assert!(texts.iter().any(|t| t == "Rail deflection"), "legend: {texts:?}");
     assert!(texts.iter().any(|t| t.contains("train.speed = 150 m/s")), "{texts:?}");
 }
 

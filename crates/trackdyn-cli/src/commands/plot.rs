@@ -8,6 +8,7 @@ use anyhow::bail;
 use trackdyn_solver::resonance::Resonance;
 
 use crate::plot::figure::{self, Figure, LegendPosition, Panel, Series};
+use crate::plot::names::or_code;
 use crate::plot::table::{Column, Table};
 use crate::plot::units::{Shown, Units, bare_name};
 use crate::plot::{axis_label, group_by_unit, panel_label, parse_size, resonance, short_number};
@@ -57,7 +58,15 @@ pub struct Args {
     /// Title (default: the y columns against x, and the study name).
     #[arg(long)]
     title: Option<String>,
-    /// Model or study file (JSON) for the resonance lines, instead of the study stored in the
+    /// X axis label (default: the readable name of the x column and its unit, e.g. "Train
+    /// speed [km/h]").
+    #[arg(long, value_name = "TEXT")]
+    xlabel: Option<String>,
+    /// Y axis label (default: the readable names of the y columns and their unit, e.g. "Impact
+    /// factor [–]"). Repeatable: one per stacked panel, top to bottom.
+    #[arg(long = "ylabel", value_name = "TEXT")]
+    ylabels: Vec<String>,
+    /// Model or study file (JSON or TOML) for the resonance lines, instead of the study stored in the
     /// results.
     #[arg(long, value_name = "FILE")]
     model: Option<PathBuf>,
@@ -133,7 +142,14 @@ pub fn run(a: Args) -> anyhow::Result<ExitCode> {
         warn_varying(inp, &a);
     }
 
-    let Built { panels, first_series, dropped } = build_panels(&inputs, &a)?;
+    let Built { mut panels, first_series, dropped } = build_panels(&inputs, &a)?;
+    if a.ylabels.len() > panels.len() {
+        bail!("{} --ylabel given for {} panels (one per unit of the y columns)", a.ylabels.len(), panels.len());
+    }
+    for (p, l) in panels.iter_mut().zip(&a.ylabels) {
+        p.y_label = l.clone();
+        p.y_label_short = l.clone();
+    }
     let x_col = inputs[0].table.column(&a.x)?;
     let x_shown = a.units.show(&a.x, &x_col.unit);
     let estimates =
@@ -145,7 +161,7 @@ pub fn run(a: Args) -> anyhow::Result<ExitCode> {
     let markers = resonance::markers(&coloured, &x_shown);
     let fig = Figure {
         title: a.title.clone().unwrap_or_else(|| default_title(&inputs, &a)),
-        x_label: axis_label(bare_name(&a.x, &x_col.unit), &x_shown.unit),
+        x_label: a.xlabel.clone().unwrap_or_else(|| axis_label(&or_code(bare_name(&a.x, &x_col.unit)), &x_shown.unit)),
         marker_legend: (!markers.is_empty()).then(|| marker_legend(&markers)),
         markers,
         bands: Vec::new(),
@@ -225,7 +241,8 @@ fn build_panels(inputs: &[Input], a: &Args) -> anyhow::Result<Built> {
                 }
             }
         }
-        let bare: Vec<&str> = names.iter().map(|n| bare_name(n, &unit)).collect();
+        let bare: Vec<String> = names.iter().map(|n| or_code(bare_name(n, &unit))).collect();
+        let bare: Vec<&str> = bare.iter().map(String::as_str).collect();
         panels.push(Panel {
             y_label: panel_label(&bare, &y_shown.unit),
             y_label_short: axis_label(if unit == "1" { "value" } else { crate::plot::quantity(&unit) }, &y_shown.unit),
@@ -246,7 +263,7 @@ fn series_label(multi_input: bool, input: &str, group: Option<&str>, y: &str, un
         parts.push(g.to_string());
     }
     if n_y > 1 || parts.is_empty() {
-        parts.push(bare_name(y, unit).to_string());
+        parts.push(or_code(bare_name(y, unit)));
     }
     parts.join(", ")
 }
@@ -339,6 +356,7 @@ fn groups(inp: &Input, group: Option<&str>, units: Units) -> anyhow::Result<Vec<
 /// `track.pads.stiffness = 53.48 MN/m`: the value in the shown unit, to 4 significant digits.
 fn group_label(g: &str, value: Option<f64>, text: &str, shown: &Shown) -> String {
     let v = value.map_or_else(|| text.to_string(), |v| short_number(v * shown.factor));
+    let g = or_code(g);
     match shown.unit.as_str() {
         "" | "1" => format!("{g} = {v}"),
         u => format!("{g} = {v} {u}"),
@@ -376,14 +394,29 @@ fn varying_parameters(inp: &Input, a: &Args) -> Vec<String> {
     out
 }
 
+/// `Impact factor vs train speed (figures-6-7)`: the readable names of the y columns and of x.
 fn default_title(inputs: &[Input], a: &Args) -> String {
-    let mut t = format!("{} vs {}", a.ys.join(", "), a.x);
+    let table = &inputs[0].table;
+    let readable = |c: &str| {
+        let unit = table.column(c).map(|c| c.unit.clone()).unwrap_or_default();
+        or_code(bare_name(c, &unit))
+    };
+    let ys: Vec<String> = a.ys.iter().map(|y| readable(y)).collect();
+    let x = readable(&a.x);
+    let x = if x == a.x { x } else { lower_first(&x) };
+    let mut t = format!("{} vs {x}", ys.join(", "));
     let mut names: Vec<String> = inputs.iter().filter_map(|i| study_name(&i.table)).collect();
     names.dedup();
     if !names.is_empty() {
         t.push_str(&format!(" ({})", names.join(", ")));
     }
     t
+}
+
+/// `Train speed` → `train speed`, for the middle of a title.
+fn lower_first(s: &str) -> String {
+    let mut c = s.chars();
+    c.next().map(|f| f.to_lowercase().chain(c).collect()).unwrap_or_default()
 }
 
 /// The resonance estimates of every line (input and group, where the group column is a model

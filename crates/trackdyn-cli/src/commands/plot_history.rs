@@ -7,6 +7,7 @@ use std::process::ExitCode;
 use anyhow::bail;
 
 use crate::plot::figure::{self, Band, Figure, LegendPosition, Panel, Series};
+use crate::plot::names::or_code;
 use crate::plot::table::{Column, Table, format_number};
 use crate::plot::units::{Units, bare_name};
 use crate::plot::{axis_label, group_by_unit, parse_size, quantity};
@@ -51,7 +52,20 @@ pub struct Args {
     /// Title (default: the file name and the train speed stored with it).
     #[arg(long)]
     title: Option<String>,
-    /// Legend position: `auto` puts it in a corner that hides no data, else outside.
+    /// X axis label (default: the readable name of the x column and its unit, "Time [s]").
+    #[arg(long, value_name = "TEXT")]
+    xlabel: Option<String>,
+    /// Y axis label (default: the quantity and its unit, "Deflection [m]"). Repeatable: one per
+    /// stacked panel, top to bottom.
+    #[arg(long = "ylabel", value_name = "TEXT")]
+    ylabels: Vec<String>,
+    /// Only this stretch of the x axis, `FROM:TO` in the unit shown on it (s, or m; km/h-scaled
+    /// units do not apply to time or position), e.g. `--x-range 0.4:0.8`.
+    #[arg(long, value_name = "FROM:TO", value_parser = parse_range, allow_hyphen_values = true)]
+    x_range: Option<(f64, f64)>,
+    /// Legend position, as in `trackdyn plot`: `auto` puts it in a corner that hides no trace,
+    /// else outside; `outside`, `upper-left`, `upper-right`, `lower-left`, `lower-right`,
+    /// `none`.
     #[arg(long, value_enum, value_name = "WHERE", default_value = "auto")]
     legend: LegendPosition,
     /// Units on the axes: `si` as stored, `engineering` in kN and mm (deflections).
@@ -69,7 +83,19 @@ Examples:
   trackdyn plot-history h37.parquet -o h37.png
 
   # the leading wheel's contact force against its position on the track
-  trackdyn plot-history h37.parquet --x front_position_m --y wheel_0.contact_force_n -o f37.svg";
+  trackdyn plot-history h37.parquet --x front_position_m --y wheel_0.contact_force_n -o f37.svg
+
+  # the passage over the middle of the track, labelled for a paper, legend outside
+  trackdyn plot-history h37.parquet --x-range 0.9:1.3 --xlabel \"t [s]\" --ylabel \"w [m]\" \\
+      --y rail_deflection_m --legend outside -o w37.svg";
+
+/// `FROM:TO` with FROM < TO, both finite.
+fn parse_range(s: &str) -> Result<(f64, f64), String> {
+    let bad = || format!("`{s}`: expected FROM:TO with FROM < TO, e.g. 0.4:0.8");
+    let (a, b) = s.split_once(':').ok_or_else(bad)?;
+    let (a, b): (f64, f64) = (a.trim().parse().map_err(|_| bad())?, b.trim().parse().map_err(|_| bad())?);
+    if a.is_finite() && b.is_finite() && a < b { Ok((a, b)) } else { Err(bad()) }
+}
 
 /// Run the command.
 pub fn run(a: Args) -> anyhow::Result<ExitCode> {
@@ -117,25 +143,41 @@ pub fn run(a: Args) -> anyhow::Result<ExitCode> {
             .iter()
             .map(|c| {
                 let f = a.units.show(&c.name, &c.unit).factor;
-                let points: Vec<(f64, f64)> = (0..table.rows)
+                let all: Vec<(f64, f64)> = (0..table.rows)
                     .filter_map(|r| Some((x.number(r)? * x_shown.factor, c.number(r)? * f)))
                     .filter(|p| p.0.is_finite() && p.1.is_finite())
                     .collect();
-                dropped += table.rows - points.len();
-                Series { label: bare_name(&c.name, &c.unit).to_string(), points }
+                dropped += table.rows - all.len();
+                let points = match a.x_range {
+                    Some((lo, hi)) => all.into_iter().filter(|p| p.0 >= lo && p.0 <= hi).collect(),
+                    None => all,
+                };
+                Series { label: or_code(bare_name(&c.name, &c.unit)), points }
             })
             .collect();
-        let label = axis_label(quantity(&unit), &y_shown.unit);
+        let label = axis_label(&capitalised(quantity(&unit)), &y_shown.unit);
         panels.push(Panel { y_label: label.clone(), y_label_short: label, series });
+    }
+    if a.ylabels.len() > panels.len() {
+        bail!("{} --ylabel given for {} panels (one per unit of the histories)", a.ylabels.len(), panels.len());
+    }
+    for (p, l) in panels.iter_mut().zip(&a.ylabels) {
+        p.y_label = l.clone();
+        p.y_label_short = l.clone();
+    }
+    if let Some((lo, hi)) = a.x_range
+        && panels.iter().all(|p| p.series.iter().all(|s| s.points.is_empty()))
+    {
+        bail!("--x-range {lo}:{hi} holds no sample: the x axis ({}) is in {}", x.name, x_shown.unit);
     }
 
     let fig = Figure {
         title: a.title.clone().unwrap_or_else(|| default_title(&table)),
-        x_label: axis_label(bare_name(&x.name, &x.unit), &x_shown.unit),
+        x_label: a.xlabel.clone().unwrap_or_else(|| axis_label(&or_code(bare_name(&x.name, &x.unit)), &x_shown.unit)),
         panels,
         markers: Vec::new(),
         marker_legend: None,
-        bands: window_band(&table, x, x_shown.factor).into_iter().collect(),
+        bands: window_band(&table, x, x_shown.factor).map(|b| clipped(b, a.x_range)).into_iter().flatten().collect(),
         legend: a.legend,
         log_x: false,
         log_y: false,
@@ -171,6 +213,19 @@ fn window_band(t: &Table, x: &Column, factor: f64) -> Option<Band> {
     };
     let label = "evaluation window of the maxima (train front)".to_string();
     Some(Band { x0: x0 * factor, x1: x1 * factor, label })
+}
+
+/// The band within the x range, `None` if it lies outside.
+fn clipped(b: Band, range: Option<(f64, f64)>) -> Option<Band> {
+    let Some((lo, hi)) = range else { return Some(b) };
+    let (x0, x1) = (b.x0.max(lo), b.x1.min(hi));
+    (x0 < x1).then_some(Band { x0, x1, ..b })
+}
+
+/// `deflection` → `Deflection`.
+fn capitalised(s: &str) -> String {
+    let mut c = s.chars();
+    c.next().map(|f| f.to_uppercase().chain(c).collect()).unwrap_or_default()
 }
 
 /// `time histories: FILE` and, where the file stores its model, the train speed.

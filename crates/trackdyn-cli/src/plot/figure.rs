@@ -4,9 +4,11 @@
 //! The commands build a [`Figure`] from their tables; this file knows nothing of runs or
 //! histories. Conventions the tests rely on: in SVG each series is one `<polyline>` of stroke
 //! width 2 (nothing else is drawn that wide), a series of at most [`DOTS_UP_TO`] points also
-//! gets a `<circle>` at each point, legend swatches are rectangles, markers are dashed lines of
-//! width 1 (grey, or in the colour of the series they belong to) with their label as text at
-//! the top of the first panel; series take the [`PALETTE`] colours in order within a panel.
+//! gets a marker at each point (series 0 a `<circle>`, the next ones other shapes), legend
+//! swatches are rectangles, markers are dashed lines of width 1 (grey, or in the colour of the
+//! series they belong to) with their label as text at the top of the first panel; series take
+//! the [`PALETTE`] colours in order within a panel, and the dash patterns and marker shapes of
+//! [`style`] (solid with circles first), so that they stay apart in greyscale.
 //!
 //! The legend is drawn by hand, not by plotters, so that it can go where it hides no data: by
 //! default ([`LegendPosition::Auto`]) in the first corner of the plot whose box covers no point
@@ -28,7 +30,7 @@ use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 use super::table::format_number;
-use super::{decimate, font};
+use super::{decimate, font, style};
 
 /// Series with at most this many points get a dot at each point, so that a few samples do not
 /// read as a curve.
@@ -194,6 +196,15 @@ pub fn render(fig: &Figure, path: &Path, size: (u32, u32)) -> anyhow::Result<()>
                 draw(fig, &root, Format::Svg).map_err(|e| anyhow!("drawing the figure: {e}"))?;
                 root.present().map_err(|e| anyhow!("drawing the figure: {e}"))?;
             }
+            let scale = Sizes::of(w, h).s;
+            // In the order drawn: the panels' series that have points (after the log axes' cut).
+            let patterns: Vec<Option<Vec<f64>>> = transformed(fig)
+                .panels
+                .iter()
+                .flat_map(|p| p.series.iter().enumerate().filter(|(_, s)| !s.points.is_empty()))
+                .map(|(i, _)| style::dash_of(i, scale))
+                .collect();
+            let svg = style::dash_svg(&svg, &patterns);
             std::fs::write(path, svg).with_context(|| format!("cannot write {}", path.display()))?;
         }
     }
@@ -312,7 +323,12 @@ struct Entry {
 }
 
 enum Swatch {
-    Line(RGBColor),
+    /// Series `index` in `colour`; with its marker where the series has them.
+    Line {
+        colour: RGBColor,
+        index: usize,
+        marked: bool,
+    },
     Dash(RGBColor),
     Band,
 }
@@ -325,7 +341,9 @@ fn entries(fig: &Figure, k: usize, markers_shown: bool) -> Vec<Entry> {
     let named = panel.series.len() == 1 && panel.y_label.starts_with(panel.series[0].label.as_str());
     if !named {
         for (i, s) in panel.series.iter().enumerate() {
-            out.push(Entry { label: s.label.clone(), swatch: Swatch::Line(PALETTE[i % PALETTE.len()]) });
+            let swatch =
+                Swatch::Line { colour: PALETTE[i % PALETTE.len()], index: i, marked: s.points.len() <= DOTS_UP_TO };
+            out.push(Entry { label: s.label.clone(), swatch });
         }
     }
     if k == 0 {
@@ -413,7 +431,20 @@ fn draw_legend<DB: DrawingBackend>(
         let cy = y + z.px(7.0) + row * i as i32 + row / 2;
         let sx = x + z.px(10.0);
         match e.swatch {
-            Swatch::Line(c) => root.draw(&Rectangle::new([(sx, cy - 4), (sx + sw, cy + 4)], c.filled()))?,
+            Swatch::Line { colour, index, marked } => {
+                let line = [(sx, cy), (sx + sw, cy)];
+                let pieces = match style::dash_of(index, z.s) {
+                    Some(p) => style::dashes(&line, &p),
+                    None => vec![line.to_vec()],
+                };
+                for piece in pieces {
+                    let (a, b) = (piece[0].0, piece[piece.len() - 1].0);
+                    root.draw(&Rectangle::new([(a, cy - 2), (b.max(a + 1), cy + 2)], colour.filled()))?;
+                }
+                if marked {
+                    style::draw_marker(root, style::shape_of(index), (sx + sw / 2, cy), z.px(4.0), colour)?;
+                }
+            }
             Swatch::Dash(c) => {
                 let dash = sw / 3;
                 for d in [0, 2 * dash] {
@@ -647,20 +678,30 @@ fn draw_panel<DB: DrawingBackend>(
         let color = PALETTE[i % PALETTE.len()];
         let points = decimate::min_max(&s.points, w as usize);
         match format {
+            // The dash pattern is added to the polyline after rendering (`style::dash_svg`).
             Format::Svg => {
                 chart.draw_series(LineSeries::new(points.clone(), color.stroke_width(2)))?;
             }
             Format::Png => {
                 let mut px: Vec<(i32, i32)> = points.iter().map(|p| chart.plotting_area().map_coordinate(p)).collect();
                 px.dedup();
-                for (dx, dy) in [(0, 0), (1, 0), (0, 1)] {
-                    let shifted: Vec<(i32, i32)> = px.iter().map(|&(x, y)| (x + dx, y + dy)).collect();
-                    root.draw(&PathElement::new(shifted, color.stroke_width(1)))?;
+                let pieces = match style::dash_of(i, z.s) {
+                    Some(p) => style::dashes(&px, &p),
+                    None => vec![px],
+                };
+                for piece in &pieces {
+                    for (dx, dy) in [(0, 0), (1, 0), (0, 1)] {
+                        let shifted: Vec<(i32, i32)> = piece.iter().map(|&(x, y)| (x + dx, y + dy)).collect();
+                        root.draw(&PathElement::new(shifted, color.stroke_width(1)))?;
+                    }
                 }
             }
         }
         if s.points.len() <= DOTS_UP_TO {
-            chart.draw_series(s.points.iter().map(|&p| Circle::new(p, z.px(4.0), color.filled())))?;
+            for p in &s.points {
+                let at = chart.plotting_area().map_coordinate(p);
+                style::draw_marker(root, style::shape_of(i), at, z.px(4.0), color)?;
+            }
         }
     }
     let (pos, entries, size) = &l.legends[k];

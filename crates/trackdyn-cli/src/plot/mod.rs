@@ -9,15 +9,17 @@
 pub mod decimate;
 pub mod figure;
 pub mod font;
+pub mod names;
 pub mod resonance;
+pub mod style;
 pub mod table;
 pub mod units;
 
-/// An axis label: the column name and its unit in brackets, `[-]` for dimensionless (`1`).
+/// An axis label: the name and its unit in brackets, `[–]` for dimensionless (`1`).
 pub fn axis_label(name: &str, unit: &str) -> String {
     match unit {
         "" => name.to_string(),
-        "1" => format!("{name} [-]"),
+        "1" => format!("{name} [–]"),
         u => format!("{name} [{}]", u.replace("^2", "²")),
     }
 }
@@ -87,7 +89,7 @@ mod tests {
     #[test]
     fn labels_and_units() {
         assert_eq!(axis_label("train.speed", "m/s"), "train.speed [m/s]");
-        assert_eq!(axis_label("impact_factor", "1"), "impact_factor [-]");
+        assert_eq!(axis_label("Impact factor", "1"), "Impact factor [–]");
         assert_eq!(axis_label("steps", ""), "steps");
         assert_eq!(panel_label(&["a_n", "b_n"], "N"), "a_n, b_n [N]");
     }
