@@ -324,9 +324,24 @@ fn export_csv_reads_back_to_the_table() {
             assert_eq!(r[at("impact_factor")].parse::<f64>().unwrap(), impact.value(i), "bit-exact");
         }
     }
-    // Without -o, to stdout; without --csv, refused.
+    // Without -o, to stdout; the format from the extension, --csv only an alias.
     assert_eq!(run(&["export", s(&out), "--csv"]).stdout, std::fs::read(&csv).unwrap());
-    assert_eq!(run(&["export", s(&out)]).status.code(), Some(2));
+    assert_eq!(run(&["export", s(&out)]).stdout, std::fs::read(&csv).unwrap());
+    let plain = d.path().join("plain.csv");
+    assert!(run(&["export", s(&out), "-o", s(&plain)]).status.success());
+    assert_eq!(std::fs::read(&plain).unwrap(), std::fs::read(&csv).unwrap());
+    let refused = run(&["export", s(&out), "-o", s(&d.path().join("runs.xlsx"))]);
+    assert_eq!(refused.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&refused.stderr).contains("FILE.csv"));
+    // `;` between cells: the same cells (the parser reads `;` as the separator), and the error
+    // messages, which hold commas, stay unquoted unless they hold a `;`.
+    let semi = run(&["export", s(&out), "--delimiter", ";"]).stdout;
+    let semi = String::from_utf8(semi).unwrap();
+    let as_commas = parse_csv(&semi.replace(',', "\u{1}").replace(';', ",")).into_iter();
+    let back: Vec<Vec<String>> =
+        as_commas.map(|r| r.into_iter().map(|c| c.replace(',', ";").replace('\u{1}', ",")).collect()).collect();
+    assert_eq!(back, rows);
+    assert!(semi.lines().next().unwrap().split(';').count() == names.len());
 }
 
 #[test]
