@@ -66,10 +66,12 @@ fn sigkill_mid_batch_then_resume_equals_an_uninterrupted_run() {
         .unwrap();
     assert!(resumed.status.success(), "{}", String::from_utf8_lossy(&resumed.stderr));
     let err = String::from_utf8_lossy(&resumed.stderr);
+    // The batch's label: `killme: 293 runs (7 of 300 done before)`.
     let done: usize = err
-        .split(" already done")
+        .split(" done before")
         .next()
-        .and_then(|s| s.rsplit(", ").next())
+        .and_then(|s| s.rsplit('(').next())
+        .and_then(|s| s.split(' ').next())
         .and_then(|s| s.parse().ok())
         .unwrap_or_else(|| panic!("no resume count in: {err}"));
     assert!(done >= 3 && done < n, "resumed {done} of {n}: {err}");

@@ -190,7 +190,7 @@ fn runs_table_names_units_map_provenance_and_readme_snippets() {
     let o = bin().arg("run").arg(d.join("study.json")).arg("--out").arg(&out).env("TERM", "dumb").output().unwrap();
     let (_, err) = text(&o);
     assert!(o.status.success(), "{err}");
-    assert!(err.contains("readme: 3 runs, 0 already done"), "{err}");
+    assert!(err.lines().next() == Some("readme: 3 runs"), "{err}");
 
     let table = out.join("runs.parquet");
     let meta = kv(&table);
