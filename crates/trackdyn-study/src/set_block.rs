@@ -13,8 +13,13 @@ use crate::path::{self, PathError};
 /// Apply the entries of a `set` block to `model`; on error, the entry's key (its dotted path)
 /// and why it cannot be set.
 pub fn apply(model: &mut Value, set: &Map<String, Value>) -> Result<(), (String, PathError)> {
+    // The valid paths: the model's with every default, as of the last entry that left a model
+    // that parses (one that gives an object in parts passes through models that do not).
+    let mut reference = path::with_defaults(model).unwrap_or_else(|| model.clone());
     for (key, value) in set {
-        let reference = path::with_defaults(model).unwrap_or_else(|| model.clone());
+        if let Some(r) = path::with_defaults(model) {
+            reference = r;
+        }
         path::set(model, &reference, key, value.clone()).map_err(|e| (key.clone(), e))?;
     }
     Ok(())
@@ -54,9 +59,9 @@ mod tests {
         let (key, e) = apply(&mut m, set.as_object().unwrap()).unwrap_err();
         assert_eq!(key, "train.contct");
         assert!(e.to_string().contains("did you mean `train.contact`"), "{e}");
-        let set = json!({"train.contact.law": "hertz"});
+        let set = json!({"train.contact.wheel_radius": 0.43});
         let (key, e) = apply(&mut m, set.as_object().unwrap()).unwrap_err();
-        assert_eq!(key, "train.contact.law");
+        assert_eq!(key, "train.contact.wheel_radius");
         assert_eq!(e.absent.as_deref(), Some("train.contact"));
     }
 }
