@@ -408,3 +408,40 @@ fn latin_hypercube_is_seeded_and_stratified() {
     let log = |r: &Value| (r["track.pads.stiffness"].as_f64().unwrap() / 5e7).ln() / 10f64.ln();
     assert_eq!(strata(&log), (0..8).collect::<Vec<_>>());
 }
+
+#[test]
+fn plot_peaks_draws_each_stiffness_refined_extremum_against_it() {
+    let d = tempfile::tempdir().unwrap();
+    let st = json!({"name": "peaks", "model": short_model(),
+        "sweep": {"grid": [{"parameter": "track.pads.stiffness", "values": [1.0e8, 2.0e8, 4.0e8]},
+                           {"parameter": "train.speed", "range": {"start": 10, "stop": 100, "step": 10}}]},
+        "refine": {"parameter": "train.speed", "columns": ["impact_factor"], "tolerance": 0.5, "max_runs": 10, "top": 1}});
+    let study = write(d.path(), "peaks.json", &st);
+    let out = d.path().join("out");
+    assert!(run(&["run", s(&study), "--out", s(&out), "-q"]).status.success());
+    let summary: Value = serde_json::from_slice(&run(&["summary", s(&out), "--json"]).stdout).unwrap();
+    let peaks = summary["groups"][0]["peaks"].as_array().unwrap();
+    let stiffnesses: std::collections::BTreeSet<String> =
+        peaks.iter().map(|p| p["at"]["track.pads.stiffness"].to_string()).collect();
+    assert_eq!(stiffnesses.len(), 3, "one located maximum per stiffness: {peaks:?}");
+    let svg = d.path().join("peaks.svg");
+    let o = run(&["plot", s(&out), "--peaks", "--x", "track.pads.stiffness", "-o", s(&svg)]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let text = std::fs::read_to_string(&svg).unwrap();
+    let doc = roxmltree::Document::parse(&text).unwrap();
+    // Two panels, one line each (location, height), a point per stiffness.
+    let lines: Vec<usize> = doc
+        .descendants()
+        .filter(|n| n.has_tag_name("polyline") && n.attribute("stroke-width") == Some("2"))
+        .map(|n| n.attribute("points").unwrap_or_default().split_whitespace().count())
+        .collect();
+    assert_eq!(lines, [3, 3]);
+    let texts: Vec<String> =
+        doc.descendants().filter(|n| n.is_text()).filter_map(|n| n.text()).map(str::to_string).collect();
+    let has = |t: &str| texts.iter().any(|x| x.trim() == t);
+    assert!(has("Train speed of the extremum [m/s]") && has("Height of the extremum [–]"), "{texts:?}");
+    assert!(has("Pad stiffness [N/m]"), "{texts:?}");
+    // The refined parameter itself is not an x axis for its own peaks.
+    let o = run(&["plot", s(&out), "--peaks", "--x", "train.speed", "-o", s(&svg)]);
+    assert!(String::from_utf8_lossy(&o.stderr).contains("is the refined parameter"));
+}

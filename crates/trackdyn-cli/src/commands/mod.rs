@@ -6,6 +6,7 @@ pub mod merge;
 pub mod plan;
 pub mod plot;
 pub mod plot_history;
+pub mod plot_peaks;
 pub mod resonance;
 pub mod run;
 pub mod schema;

@@ -43,8 +43,14 @@ pub struct Args {
     x: String,
     /// Result column for the y axis, e.g. `impact_factor`, `contact_force_increase`,
     /// `contact_force_max_n`. Repeatable.
-    #[arg(long = "y", value_name = "COLUMN", required = true)]
+    #[arg(long = "y", value_name = "COLUMN", required_unless_present = "peaks")]
     ys: Vec<String>,
+    /// Plot the extrema the study's `refine` block located (as `trackdyn summary` reports
+    /// them) against --x, another swept parameter: their location along the refined
+    /// parameter (e.g. the resonant speed) and their height, in two panels. --y picks the
+    /// columns (default: the `refine` columns).
+    #[arg(long)]
+    peaks: bool,
     /// Draw one line per distinct value of this column, e.g. a second swept parameter.
     #[arg(long, value_name = "COLUMN")]
     group: Option<String>,
@@ -106,6 +112,9 @@ Examples:
   # a logspace sweep of pad stiffness on a log axis
   trackdyn plot out/stiffness --x track.pads.stiffness --y contact_force_max_n --log-x -o k.svg
 
+  # the resonance of each pad stiffness, located by `refine`: resonant speed and peak height
+  trackdyn plot out/pad-stiffness --peaks --x track.pads.stiffness --log-x -o peaks.svg
+
   # see which columns there are: give any name, the error lists them
   trackdyn plot out/panels --y list -o x.png";
 
@@ -130,6 +139,9 @@ pub fn run(a: Args) -> anyhow::Result<ExitCode> {
         inputs.push(Input { table, label, ok });
     }
 
+    if a.peaks {
+        return run_peaks(&a, &inputs);
+    }
     // Check every column up front, so a typo is reported before anything is drawn.
     for inp in &inputs {
         inp.table.numeric_column(&a.x)?;
@@ -183,6 +195,37 @@ pub fn run(a: Args) -> anyhow::Result<ExitCode> {
     if dropped > 0 {
         eprintln!("left out {dropped} points with a null or non-finite value");
     }
+    Ok(ExitCode::SUCCESS)
+}
+
+/// `--peaks`: the refined extrema of the (one) input against --x.
+fn run_peaks(a: &Args, inputs: &[Input]) -> anyhow::Result<ExitCode> {
+    if inputs.len() != 1 {
+        bail!("--peaks draws one study: give one results DIR, not {}", inputs.len());
+    }
+    let (mut panels, title) =
+        crate::commands::plot_peaks::panels(&a.inputs[0], &inputs[0].table, &a.x, &a.ys, a.units)?;
+    for (p, l) in panels.iter_mut().zip(&a.ylabels) {
+        p.y_label = l.clone();
+        p.y_label_short = l.clone();
+    }
+    let x_col = inputs[0].table.column(&a.x)?;
+    let x_shown = a.units.show(&a.x, &x_col.unit);
+    let fig = Figure {
+        title: a.title.clone().unwrap_or(title),
+        x_label: a.xlabel.clone().unwrap_or_else(|| axis_label(&or_code(bare_name(&a.x, &x_col.unit)), &x_shown.unit)),
+        marker_legend: None,
+        markers: Vec::new(),
+        bands: Vec::new(),
+        panels,
+        legend: a.legend,
+        log_x: a.log_x,
+        log_y: a.log_y,
+    };
+    let size = a.size.unwrap_or_else(|| figure::default_size(fig.panels.len()));
+    figure::render(&fig, &a.output, size)?;
+    let n: usize = fig.panels[0].series.iter().map(|s| s.points.len()).sum();
+    eprintln!("wrote {}: {n} extrema against {}", a.output.display(), a.x);
     Ok(ExitCode::SUCCESS)
 }
 

@@ -243,6 +243,14 @@ pub fn summarise(a: &Args) -> anyhow::Result<Value> {
     }))
 }
 
+/// The refined extrema of `columns` (default: the study's `refine` columns) in DIR, as
+/// `summary --json` gives them in its one group's `peaks`.
+pub fn peaks_of(dir: &Path, columns: &[String]) -> anyhow::Result<Vec<Value>> {
+    let a = Args { dir: dir.to_path_buf(), group_by: Vec::new(), columns: columns.to_vec(), seed: None, json: true };
+    let s = summarise(&a)?;
+    Ok(s["groups"][0]["peaks"].as_array().cloned().unwrap_or_default())
+}
+
 /// A value for the text output: numbers to 6 significant digits.
 fn show(v: &Value) -> String {
     match v {
