@@ -217,7 +217,7 @@ fn plot_svg_has_one_series_per_group_with_the_ok_points_labelled_axes_and_resona
         .descendants()
         .filter(|n| n.has_tag_name("rect") && n.attribute("fill").is_some_and(|f| f.eq_ignore_ascii_case("#D55E00")))
         .count();
-    assert!(squares >= 14 + 1, "{squares} orange squares");
+    assert!(squares > 14, "{squares} orange squares: one per point and the legend's");
     assert_eq!(svg_dash_arrays(&svg), [None, Some("14.0 7.0".to_string())]);
 }
 

@@ -18,6 +18,10 @@ use crate::plot::table::Table;
 use crate::plot::units::{Units, bare_name};
 use crate::plot::{axis_label, short_number};
 
+/// A line of the figure: result column, kind (`max`, `min`) and the other parameters' values;
+/// it maps the bits of each x value to (x, location, height), the most extreme kept.
+type LineKey = (String, String, String);
+
 /// The two panels (location, height) and the title of the peaks of `dir` against `x`.
 pub fn panels(dir: &Path, table: &Table, x: &str, ys: &[String], units: Units) -> anyhow::Result<(Vec<Panel>, String)> {
     let peaks = peaks_of(dir, ys)?;
@@ -31,8 +35,7 @@ pub fn panels(dir: &Path, table: &Table, x: &str, ys: &[String], units: Units) -
     let x_shown = units.show(x, &x_col.unit);
     let loc_col = table.numeric_column(&refined)?;
     let loc_shown = units.show(&refined, &loc_col.unit);
-    // (column, kind, the other parameters' values) -> x -> (location, height), most extreme kept.
-    let mut lines: BTreeMap<(String, String, String), BTreeMap<u64, (f64, f64, f64)>> = BTreeMap::new();
+    let mut lines: BTreeMap<LineKey, BTreeMap<u64, (f64, f64, f64)>> = BTreeMap::new();
     for p in &peaks {
         let (Some(col), Some(kind)) = (p["column"].as_str(), p["kind"].as_str()) else { continue };
         let at = p["at"].as_object().cloned().unwrap_or_default();
