@@ -74,7 +74,7 @@ mod file_tests {
 
     use crate::Study;
     use crate::model_file::model_value;
-    use crate::sweep::run_id_of;
+    use crate::run::run_id_of;
 
     fn write(dir: &Path, name: &str, v: &Value) -> PathBuf {
         let p = dir.join(name);

@@ -14,9 +14,9 @@ use serde_json::Value;
 use crate::commands::summary::peaks_of;
 use crate::plot::figure::{Panel, Series};
 use crate::plot::names::or_code;
-use crate::plot::table::Table;
 use crate::plot::units::{Units, bare_name};
 use crate::plot::{axis_label, short_number};
+use trackdyn_study::columns::Table;
 
 /// A line of the figure: result column, kind (`max`, `min`) and the other parameters' values;
 /// it maps the bits of each x value to (x, location, height), the most extreme kept.
