@@ -20,11 +20,16 @@ pub struct Args {
     /// Count the runs of shard K of N too.
     #[arg(long, value_name = "K/N")]
     shard: Option<Shard>,
+    /// Override a parameter of the base model by dotted path, as `trackdyn run --set` does
+    /// (after the study's `set` block), e.g. `--set track.pads.damping=2e4` or `--set
+    /// 'train.contact={"law": "hertz", "wheel_radius": 0.43}'`. Repeatable.
+    #[arg(long = "set", value_name = "PATH=VALUE")]
+    sets: Vec<String>,
 }
 
 /// Run the command.
 pub fn run(a: Args) -> anyhow::Result<ExitCode> {
-    let study = Study::load(&a.study)?;
+    let study = Study::load_with(&a.study, &a.sets)?;
     let invalid = study.invalid_runs();
     let shard_runs = a.shard.map(|s| s.select(&study));
     if a.json {

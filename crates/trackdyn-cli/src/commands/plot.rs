@@ -8,6 +8,7 @@ use anyhow::bail;
 use trackdyn_solver::model::resonance::Resonance;
 
 use crate::plot::figure::{self, Figure, LegendPosition, Panel, Series};
+use crate::plot::names::or_code;
 use crate::plot::units::{Shown, Units, bare_name};
 use crate::plot::{axis_label, group_by_unit, panel_label, parse_size, resonance, short_number};
 use trackdyn_study::columns::{Column, Table};
@@ -42,8 +43,14 @@ pub struct Args {
     x: String,
     /// Result column for the y axis, e.g. `impact_factor`, `contact_force_increase`,
     /// `contact_force_max_n`. Repeatable.
-    #[arg(long = "y", value_name = "COLUMN", required = true)]
+    #[arg(long = "y", value_name = "COLUMN", required_unless_present = "peaks")]
     ys: Vec<String>,
+    /// Plot the extrema the study's `refine` block located (as `trackdyn summary` reports
+    /// them) against --x, another swept parameter: their location along the refined
+    /// parameter (e.g. the resonant speed) and their height, in two panels. --y picks the
+    /// columns (default: the `refine` columns).
+    #[arg(long)]
+    peaks: bool,
     /// Draw one line per distinct value of this column, e.g. a second swept parameter.
     #[arg(long, value_name = "COLUMN")]
     group: Option<String>,
@@ -57,6 +64,14 @@ pub struct Args {
     /// Title (default: the y columns against x, and the study name).
     #[arg(long)]
     title: Option<String>,
+    /// X axis label (default: the readable name of the x column and its unit, e.g. "Train
+    /// speed [km/h]").
+    #[arg(long, value_name = "TEXT")]
+    xlabel: Option<String>,
+    /// Y axis label (default: the readable names of the y columns and their unit, e.g. "Impact
+    /// factor [–]"). Repeatable: one per stacked panel, top to bottom.
+    #[arg(long = "ylabel", value_name = "TEXT")]
+    ylabels: Vec<String>,
     /// Model or study file (JSON or TOML) for the resonance lines, instead of the study stored in the
     /// results.
     #[arg(long, value_name = "FILE")]
@@ -97,6 +112,9 @@ Examples:
   # a logspace sweep of pad stiffness on a log axis
   trackdyn plot out/stiffness --x track.pads.stiffness --y contact_force_max_n --log-x -o k.svg
 
+  # the resonance of each pad stiffness, located by `refine`: resonant speed and peak height
+  trackdyn plot out/pad-stiffness --peaks --x track.pads.stiffness --log-x -o peaks.svg
+
   # see which columns there are: give any name, the error lists them
   trackdyn plot out/panels --y list -o x.png";
 
@@ -121,6 +139,9 @@ pub fn run(a: Args) -> anyhow::Result<ExitCode> {
         inputs.push(Input { table, label, ok });
     }
 
+    if a.peaks {
+        return run_peaks(&a, &inputs);
+    }
     // Check every column up front, so a typo is reported before anything is drawn.
     for inp in &inputs {
         inp.table.numeric_column(&a.x)?;
@@ -133,7 +154,14 @@ pub fn run(a: Args) -> anyhow::Result<ExitCode> {
         warn_varying(inp, &a);
     }
 
-    let Built { panels, first_series, dropped } = build_panels(&inputs, &a)?;
+    let Built { mut panels, first_series, dropped } = build_panels(&inputs, &a)?;
+    if a.ylabels.len() > panels.len() {
+        bail!("{} --ylabel given for {} panels (one per unit of the y columns)", a.ylabels.len(), panels.len());
+    }
+    for (p, l) in panels.iter_mut().zip(&a.ylabels) {
+        p.y_label = l.clone();
+        p.y_label_short = l.clone();
+    }
     let x_col = inputs[0].table.column(&a.x)?;
     let x_shown = a.units.show(&a.x, &x_col.unit);
     let estimates =
@@ -145,7 +173,7 @@ pub fn run(a: Args) -> anyhow::Result<ExitCode> {
     let markers = resonance::markers(&coloured, &x_shown);
     let fig = Figure {
         title: a.title.clone().unwrap_or_else(|| default_title(&inputs, &a)),
-        x_label: axis_label(bare_name(&a.x, &x_col.unit), &x_shown.unit),
+        x_label: a.xlabel.clone().unwrap_or_else(|| axis_label(&or_code(bare_name(&a.x, &x_col.unit)), &x_shown.unit)),
         marker_legend: (!markers.is_empty()).then(|| marker_legend(&markers)),
         markers,
         bands: Vec::new(),
@@ -168,6 +196,37 @@ pub fn run(a: Args) -> anyhow::Result<ExitCode> {
     if dropped > 0 {
         eprintln!("left out {dropped} points with a null or non-finite value");
     }
+    Ok(ExitCode::SUCCESS)
+}
+
+/// `--peaks`: the refined extrema of the (one) input against --x.
+fn run_peaks(a: &Args, inputs: &[Input]) -> anyhow::Result<ExitCode> {
+    if inputs.len() != 1 {
+        bail!("--peaks draws one study: give one results DIR, not {}", inputs.len());
+    }
+    let (mut panels, title) =
+        crate::commands::plot_peaks::panels(&a.inputs[0], &inputs[0].table, &a.x, &a.ys, a.units)?;
+    for (p, l) in panels.iter_mut().zip(&a.ylabels) {
+        p.y_label = l.clone();
+        p.y_label_short = l.clone();
+    }
+    let x_col = inputs[0].table.column(&a.x)?;
+    let x_shown = a.units.show(&a.x, &x_col.unit);
+    let fig = Figure {
+        title: a.title.clone().unwrap_or(title),
+        x_label: a.xlabel.clone().unwrap_or_else(|| axis_label(&or_code(bare_name(&a.x, &x_col.unit)), &x_shown.unit)),
+        marker_legend: None,
+        markers: Vec::new(),
+        bands: Vec::new(),
+        panels,
+        legend: a.legend,
+        log_x: a.log_x,
+        log_y: a.log_y,
+    };
+    let size = a.size.unwrap_or_else(|| figure::default_size(fig.panels.len()));
+    figure::render(&fig, &a.output, size)?;
+    let n: usize = fig.panels[0].series.iter().map(|s| s.points.len()).sum();
+    eprintln!("wrote {}: {n} extrema against {}", a.output.display(), a.x);
     Ok(ExitCode::SUCCESS)
 }
 
@@ -226,7 +285,8 @@ fn build_panels(inputs: &[Input], a: &Args) -> anyhow::Result<Built> {
                 }
             }
         }
-        let bare: Vec<&str> = names.iter().map(|n| bare_name(n, &unit)).collect();
+        let bare: Vec<String> = names.iter().map(|n| or_code(bare_name(n, &unit))).collect();
+        let bare: Vec<&str> = bare.iter().map(String::as_str).collect();
         panels.push(Panel {
             y_label: panel_label(&bare, &y_shown.unit),
             y_label_short: axis_label(if unit == "1" { "value" } else { crate::plot::quantity(&unit) }, &y_shown.unit),
@@ -247,7 +307,7 @@ fn series_label(multi_input: bool, input: &str, group: Option<&str>, y: &str, un
         parts.push(g.to_string());
     }
     if n_y > 1 || parts.is_empty() {
-        parts.push(bare_name(y, unit).to_string());
+        parts.push(or_code(bare_name(y, unit)));
     }
     parts.join(", ")
 }
@@ -340,6 +400,7 @@ fn groups(inp: &Input, group: Option<&str>, units: Units) -> anyhow::Result<Vec<
 /// `track.pads.stiffness = 53.48 MN/m`: the value in the shown unit, to 4 significant digits.
 fn group_label(g: &str, value: Option<f64>, text: &str, shown: &Shown) -> String {
     let v = value.map_or_else(|| text.to_string(), |v| short_number(v * shown.factor));
+    let g = or_code(g);
     match shown.unit.as_str() {
         "" | "1" => format!("{g} = {v}"),
         u => format!("{g} = {v} {u}"),
@@ -377,14 +438,29 @@ fn varying_parameters(inp: &Input, a: &Args) -> Vec<String> {
     out
 }
 
+/// `Impact factor vs train speed (figures-6-7)`: the readable names of the y columns and of x.
 fn default_title(inputs: &[Input], a: &Args) -> String {
-    let mut t = format!("{} vs {}", a.ys.join(", "), a.x);
+    let table = &inputs[0].table;
+    let readable = |c: &str| {
+        let unit = table.column(c).map(|c| c.unit.clone()).unwrap_or_default();
+        or_code(bare_name(c, &unit))
+    };
+    let ys: Vec<String> = a.ys.iter().map(|y| readable(y)).collect();
+    let x = readable(&a.x);
+    let x = if x == a.x { x } else { lower_first(&x) };
+    let mut t = format!("{} vs {x}", ys.join(", "));
     let mut names: Vec<String> = inputs.iter().filter_map(|i| study_name(&i.table)).collect();
     names.dedup();
     if !names.is_empty() {
         t.push_str(&format!(" ({})", names.join(", ")));
     }
     t
+}
+
+/// `Train speed` → `train speed`, for the middle of a title.
+fn lower_first(s: &str) -> String {
+    let mut c = s.chars();
+    c.next().map(|f| f.to_lowercase().chain(c).collect()).unwrap_or_default()
 }
 
 /// The resonance estimates of every line (input and group, where the group column is a model
