@@ -3,7 +3,7 @@
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-use serde_json::{Value, json};
+use serde_json::Value;
 use trackdyn_study::{Shard, Study};
 
 /// Validate a study and print its runs: their number, the swept parameters and their values.
@@ -28,32 +28,7 @@ pub fn run(a: Args) -> anyhow::Result<ExitCode> {
     let invalid = study.invalid_runs();
     let shard_runs = a.shard.map(|s| s.select(&study));
     if a.json {
-        let params: Vec<Value> = study
-            .parameters
-            .iter()
-            .enumerate()
-            .map(|(k, p)| json!({"path": p.path, "unit": p.unit, "values": study.distinct_values(k)}))
-            .collect();
-        let runs: Vec<Value> = study
-            .runs
-            .iter()
-            .map(|r| {
-                let vals: serde_json::Map<String, Value> =
-                    study.parameters.iter().zip(&r.values).map(|(p, v)| (p.path.clone(), v.clone())).collect();
-                json!({"index": r.index, "run_id": r.id.to_string(), "values": vals})
-            })
-            .collect();
-        let mut v = json!({
-            "name": study.spec.name,
-            "study_hash": study.hash_hex(),
-            "runs": study.runs.len(),
-            "parameters": params,
-            "invalid": invalid.iter().map(|(i, e)| json!({"index": i, "run_id": study.runs[*i].id.to_string(), "error": e})).collect::<Vec<_>>(),
-            "run_list": runs,
-        });
-        if let (Some(s), Some(sel)) = (a.shard, &shard_runs) {
-            v["shard"] = json!({"shard": s.to_string(), "runs": sel.len()});
-        }
+        let v = trackdyn_study::plan::plan_json_with(&study, a.shard, &invalid);
         println!("{}", serde_json::to_string_pretty(&v)?);
     } else {
         println!("study `{}` (hash {}): {} runs", study.spec.name, study.hash_hex(), study.runs.len());

@@ -1,0 +1,48 @@
+//! A study's plan as JSON (`trackdyn plan --json`, Python's `trackdyn.plan`): its runs, their
+//! ids and swept values, and the runs whose models do not validate, without solving.
+
+use serde_json::{Map, Value, json};
+
+use crate::shard::Shard;
+use crate::sweep::Study;
+
+/// The plan of `study`: `name`, `study_hash`, `runs` (the count), `parameters` (path, unit,
+/// distinct values), `invalid` (index, run id, message of each run whose model does not
+/// validate), `run_list` (index, run id, values of every run) and, with `shard`, `shard`
+/// (`K/N` and its run count).
+pub fn plan_json(study: &Study, shard: Option<Shard>) -> Value {
+    plan_json_with(study, shard, &study.invalid_runs())
+}
+
+/// [`plan_json`] with the invalid runs already found ([`Study::invalid_runs`]).
+pub fn plan_json_with(study: &Study, shard: Option<Shard>, invalid: &[(usize, String)]) -> Value {
+    let params: Vec<Value> = study
+        .parameters
+        .iter()
+        .enumerate()
+        .map(|(k, p)| json!({"path": p.path, "unit": p.unit, "values": study.distinct_values(k)}))
+        .collect();
+    let runs: Vec<Value> = study
+        .runs
+        .iter()
+        .map(|r| {
+            let vals: Map<String, Value> =
+                study.parameters.iter().zip(&r.values).map(|(p, v)| (p.path.clone(), v.clone())).collect();
+            json!({"index": r.index, "run_id": r.id.to_string(), "values": vals})
+        })
+        .collect();
+    let invalid: Vec<Value> =
+        invalid.iter().map(|(i, e)| json!({"index": i, "run_id": study.runs[*i].id.to_string(), "error": e})).collect();
+    let mut v = json!({
+        "name": study.spec.name,
+        "study_hash": study.hash_hex(),
+        "runs": study.runs.len(),
+        "parameters": params,
+        "invalid": invalid,
+        "run_list": runs,
+    });
+    if let Some(s) = shard {
+        v["shard"] = json!({"shard": s.to_string(), "runs": s.select(study).len()});
+    }
+    v
+}
