@@ -22,7 +22,7 @@ if [ "${TRACKDYN_SKIP_PYTHON:-0}" != 1 ]; then
 fi
 cargo test --release --workspace
 if [ "${TRACKDYN_SKIP_PYTHON:-0}" != 1 ]; then
-    cargo build --release -p trackdyn-cli
+    # `cargo test --workspace` has built target/release/trackdyn, the binary the tests compare with.
     "$py" -m pip install --quiet --disable-pip-version-check ./crates/trackdyn-py
     TRACKDYN_BIN="$PWD/target/release/trackdyn" "$py" -m pytest -q -p no:cacheprovider crates/trackdyn-py/tests
 fi
