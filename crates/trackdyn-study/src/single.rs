@@ -13,7 +13,7 @@ use serde_json::{Map, Value};
 use trackdyn_solver::{Model, ModelParams, SolverError, simulate};
 
 use crate::model_file::{self, ModelFileError};
-use crate::sweep::{RunId, run_id_of};
+use crate::run::{RunId, run_id_of};
 
 /// A run ready to simulate: the validated model, its id and the overrides it was given.
 #[derive(Debug, Clone)]
