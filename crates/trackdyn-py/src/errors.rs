@@ -81,6 +81,9 @@ pub fn solver_error(py: Python<'_>, e: &SolverError, file: Option<&Path>, messag
             let path = leading_path(msg).map_or_else(|| py.None(), |p| text(py, p));
             raise(py, "ModelError", message, &[("path", path), file_attr(py, file)])
         }
+        SolverError::Unsupported { field, .. } => {
+            raise(py, "ModelError", message, &[("path", text(py, field)), file_attr(py, file)])
+        }
         SolverError::Singular(_) => raise(py, "SimulationError", message, &[]),
         SolverError::Numerical { step, time_s, .. } => {
             let step = step.into_pyobject(py).map(|o| o.into_any().unbind()).unwrap_or_else(|_| py.None());
@@ -119,6 +122,14 @@ pub fn model_file_error(py: Python<'_>, e: &ModelFileError) -> PyErr {
         }
         ModelFileError::Reference { path, .. } => {
             raise(py, "ModelError", message, &[("path", text(py, "model")), file_attr(py, Some(path.as_path()))])
+        }
+        ModelFileError::Value { path, msg } => {
+            let key = leading_path(msg).map_or_else(|| py.None(), |k| text(py, k));
+            raise(py, "ModelError", message, &[("path", key), file_attr(py, Some(path.as_path()))])
+        }
+        ModelFileError::Set { path, key, .. } => {
+            let field = text(py, &format!("set.{key}"));
+            raise(py, "ModelError", message, &[("path", field), file_attr(py, Some(path.as_path()))])
         }
         ModelFileError::Cycle(_) => raise(py, "ModelError", message, &[("path", text(py, "model"))]),
     }

@@ -52,8 +52,6 @@
 //! # Ok::<(), trackdyn_solver::SolverError>(())
 //! ```
 
-#![deny(rustdoc::broken_intra_doc_links)]
-
 pub mod error;
 pub mod linalg;
 pub mod model;

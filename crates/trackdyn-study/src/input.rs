@@ -10,7 +10,7 @@ use std::path::Path;
 /// Largest study or model file [bytes]: 16 MiB, a thousand times the largest shipped one.
 pub const MAX_DOCUMENT_BYTES: u64 = 16 << 20;
 /// Largest irregularity profile file [bytes]: 64 MiB, above the text of the most points a
-/// profile may hold ([`trackdyn_solver::irregularity::MAX_PROFILE_POINTS`], about 40 bytes a
+/// profile may hold ([`trackdyn_solver::model::irregularity::MAX_PROFILE_POINTS`], about 40 bytes a
 /// line at full precision).
 pub const MAX_PROFILE_BYTES: u64 = 64 << 20;
 /// Largest `manifest.json` [bytes]: it holds a few short fields.

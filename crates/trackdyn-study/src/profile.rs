@@ -1,7 +1,7 @@
 //! Loading the profile files a model names (`track.irregularity.file`) into its parameters:
 //! the solver reads no files, so the study layer reads each one (a regular file within
 //! [`crate::input::MAX_PROFILE_BYTES`]), parses it with the solver's
-//! [`trackdyn_solver::irregularity::parse_profile`] and hands the points over. A file that
+//! [`trackdyn_solver::model::irregularity::parse_profile`] and hands the points over. A file that
 //! cannot be read or parsed is handed over as its error, which the model's validation
 //! reports under `track.irregularity.file`.
 //!
@@ -13,7 +13,7 @@ use std::path::Path;
 use std::sync::Arc;
 
 use trackdyn_solver::ModelParams;
-use trackdyn_solver::irregularity::parse_profile;
+use trackdyn_solver::model::irregularity::parse_profile;
 use trackdyn_solver::params::{IrregularityParams, ProfilePoints};
 
 use crate::input::{MAX_PROFILE_BYTES, read_text};

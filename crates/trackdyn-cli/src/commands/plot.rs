@@ -224,7 +224,7 @@ fn run_peaks(a: &Args, inputs: &[Input]) -> anyhow::Result<ExitCode> {
         log_y: a.log_y,
     };
     let size = a.size.unwrap_or_else(|| figure::default_size(fig.panels.len()));
-    figure::render(&fig, &a.output, size)?;
+    figure::render(&fig, &a.output, size, &[inputs[0].table.path.as_path()])?;
     let n: usize = fig.panels[0].series.iter().map(|s| s.points.len()).sum();
     eprintln!("wrote {}: {n} extrema against {}", a.output.display(), a.x);
     Ok(ExitCode::SUCCESS)

@@ -140,6 +140,43 @@ mod tests {
         Study::from_spec(spec, &model())
     }
 
+    /// around 32, "max" only around 44, "both" around each.
+    #[test]
+    fn extrema_min_max_and_both_refine_around_the_minima_the_maxima_or_both() {
+        let f = |v: f64| (2.0 * std::f64::consts::PI * (v - 20.0) / 24.0).cos();
+        let speed = json!({"parameter": "train.speed", "values": [20.0, 25.0, 30.0, 35.0, 40.0, 45.0, 50.0]});
+        let added = |extrema: &str| -> Vec<f64> {
+            let refine = json!({"parameter": "train.speed", "columns": ["impact_factor"], "extrema": extrema,
+                                "tolerance": 0.1, "max_runs": 10});
+            let study = with_refine(speed.clone(), refine).unwrap();
+            let mut store = crate::table::Store::new();
+            let ci = store.registry.id("impact_factor", "1", crate::table::Kind::F64);
+            for r in &study.runs {
+                let v = r.values[0].as_f64().unwrap();
+                store.insert(crate::table::RunRecord {
+                    id: r.id,
+                    status: crate::table::Status::Ok,
+                    error: None,
+                    wall_time_s: 0.0,
+                    cells: vec![(ci, trackdyn_solver::Value::F64(f(v)))],
+                });
+            }
+            let mut xs: Vec<f64> =
+                crate::refine::propose(&study, &store, 1).iter().map(|r| r.values[0].as_f64().unwrap()).collect();
+            xs.sort_by(f64::total_cmp);
+            xs
+        };
+        let near_min = |x: &f64| (25.0..40.0).contains(x) && *x > 25.0;
+        let near_max = |x: &f64| *x > 40.0 && *x < 50.0;
+        let min = added("min");
+        assert!(!min.is_empty() && min.iter().all(near_min), "min: {min:?}");
+        let max = added("max");
+        assert!(!max.is_empty() && max.iter().all(near_max), "max: {max:?}");
+        let both = added("both");
+        assert!(both.iter().any(near_min) && both.iter().any(near_max), "both: {both:?}");
+        assert!(both.iter().all(|x| near_min(x) || near_max(x)), "both: {both:?}");
+    }
+
     #[test]
     fn bad_refine_blocks_are_refused_naming_field_and_value() {
         let speed = json!({"parameter": "train.speed", "values": [20.0, 30.0, 40.0]});

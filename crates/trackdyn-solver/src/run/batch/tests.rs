@@ -225,7 +225,7 @@ fn two_and_three_lanes_failing_in_one_step_are_each_their_own() {
         v["train"]["speed"] = json!(100.0);
         v["track"]["irregularity"] = json!({"kind": "cosine_dip", "depth": 0.05, "length": 0.05, "centre": 2.0});
     });
-    let alone = run(&failing, false);
+    let alone = simulate(&failing);
     let msg = alone.as_ref().err().map(ToString::to_string).unwrap_or_default();
     assert!(msg.contains("blew up") && !msg.contains("step 0 "), "the dip must fail the run mid-way: {msg}");
     assert!(same_operator(&failing, &ms[0]) && same_operator(&failing, &ms[3]));
@@ -235,7 +235,7 @@ fn two_and_three_lanes_failing_in_one_step_are_each_their_own() {
         let out = run_group(&group, false);
         assert_eq!(out.len(), group.len());
         for (k, o) in out.iter().enumerate() {
-            assert_eq!(bits(o), bits(&run(group[k], false)), "member {k} of a group of {}", group.len());
+            assert_eq!(bits(o), bits(&simulate(group[k])), "member {k} of a group of {}", group.len());
         }
         assert_eq!(out.iter().filter(|o| o.is_err()).count(), group.len() - if group.len() == 3 { 1 } else { 2 });
     }
