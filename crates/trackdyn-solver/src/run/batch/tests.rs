@@ -222,7 +222,10 @@ fn two_and_three_lanes_failing_in_one_step_are_each_their_own() {
     let ms = models();
     let failing = model(600, |v| {
         v["train"]["start_position"] = json!(-1.0);
-        v["train"]["speed"] = json!(100.0);
+        // At 120 m/s the 5 cm dip (at the depth bound) drives the rigid wheel's contact force
+        // past 1000 times the static load at step 248 (measured with `trackdyn simulate`); at
+        // 100 m/s it peaks at 860 times and the run ends ok.
+        v["train"]["speed"] = json!(120.0);
         v["track"]["irregularity"] = json!({"kind": "cosine_dip", "depth": 0.05, "length": 0.05, "centre": 2.0});
     });
     let alone = simulate(&failing);
