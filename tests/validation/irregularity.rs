@@ -385,7 +385,7 @@ fn random_profile_bad_values_are_named() {
     let e = invalid(base(json!({"wavelength_min": 0.0})), 100.0);
     assert!(e.contains("track.irregularity.wavelength_min: must be a finite number > 0, got 0"), "{e}");
     let e = invalid(base(json!({"components": 0})), 100.0);
-    assert!(e.contains("track.irregularity.components: must be an integer >= 1, got 0"), "{e}");
+    assert!(e.contains("track.irregularity.components: must be an integer in [1, 100000], got 0"), "{e}");
     let e = invalid(base(json!({"ramp_length": 60.0})), 100.0);
     assert!(e.contains("track.irregularity.ramp_length: must be > 0 and at most track.length/2 (50 m), got 60"), "{e}");
     let e = invalid(base(json!({"wavelength_min": 1e-4})), 1000.0);

@@ -74,7 +74,7 @@ fn contact_step_on_a_foundation_track_resolves_wheel_against_rail_mass() {
     let (ei, m, k_f, k_h, m_w): (f64, f64, f64, f64, f64) = (1.26e7, 60.0, 1.0e8, 1.0e9, 1780.0);
     let v = serde_json::json!({
         "track": {"length": 30.0, "rail": {"bending_stiffness": ei, "mass_per_length": m},
-                  "foundation": {"stiffness": k_f, "damping": 0.0}},
+                  "foundation": {"stiffness": k_f, "damping": 0.0}, "mesh": {"max_element_length": 0.15}},
         "train": {"speed": 10.0, "contact": {"law": "linear", "stiffness": k_h, "separation": false},
                   "vehicles": [{"type": "sprung_mass", "load": 99939.375, "sprung_mass": 1520.0,
                                 "stiffness": 1.18e6, "damping": 3.92e4, "wheel_mass": m_w}]},
