@@ -16,6 +16,7 @@
 #                     with MUTANTS_IN_PLACE)
 #   MUTANTS_TESTS     test targets of the tests crate to run per mutant, with the crates' unit
 #                     tests (default: every test of the solver, study, tests and CLI crates)
+#   MUTANTS_HARNESS   arguments passed on to the test binaries (libtest filters, --skip NAME)
 #   MUTANTS_PACKAGES  the packages whose tests run (default trackdyn-solver,trackdyn-study,
 #                     trackdyn-tests,trackdyn-cli)
 #   MUTANTS_IN_PLACE=1 mutate this tree itself instead of a copy (no copy of target/; the tree
@@ -100,6 +101,12 @@ run_mutants() {
             test_args+=(--test "$t")
         done
     fi
+    # MUTANTS_HARNESS: arguments for the test binaries themselves (libtest's filters and
+    # --skip), e.g. to leave out the long convergence runs from a group's first pass.
+    if [ -n "${MUTANTS_HARNESS:-}" ]; then
+        # shellcheck disable=SC2206 # split into words on purpose
+        test_args+=(-- $MUTANTS_HARNESS)
+    fi
     # Each mutant is built and tested in a copy of the tree that starts from this tree's
     # target/ (incremental builds), or in this tree itself. A test run that takes ten times the
     # baseline's is a hang (e.g. a loop bound mutated), counted as caught by timeout; a build
@@ -163,12 +170,14 @@ run_mutants() {
     return "$status"
 }
 
-# The recorded run: each group is a file glob, the packages whose tests run on every mutant,
+# The recorded run: each group is one or more file globs, the packages whose tests run on every mutant,
 # the targets of the tests crate among them ("-" for none: the unit tests only), and the wider
 # test set (packages, targets) that a mutant the group's tests miss is re-run with before it
 # counts as a survivor. The element matrices are checked by the solver's unit tests
 # (quadrature of the shape functions), then by the static and moving-load validations that
-# assemble whole tracks; the observers by the validation tests that compare a run's peaks and
+# assemble whole tracks; the contact laws (stiffness per tread, static compression) and the
+# irregularities (each spectrum's formula, profiles, dips) likewise by the solver's unit tests,
+# then the validations that run them; the observers (envelope.rs and observe.rs) by the validation tests that compare a run's peaks and
 # histories with hand calculations and independent solutions; the results by the study-row
 # test; the table by the study-row, runner, recovery and reader-fuzz tests. The wider set of
 # the last three is every test of the three crates.
@@ -179,16 +188,21 @@ full_tests="validation end_to_end"
 full_tests="$(echo $full_tests)" # one line: a group is one line
 all3=trackdyn-solver,trackdyn-study,trackdyn-tests,trackdyn-cli
 element_wider="trackdyn-solver,trackdyn-tests|validation"
+# The validation modules that take most of the binary's minute (convergence ladders, the step
+# rule, the flats, HHT): the observers' first pass leaves them out (about 18 s instead of 80);
+# their survivors are re-run with every test.
+slow_skipped="--skip contact_convergence:: --skip time_step_rule:: --skip step_conformance:: --skip wheel_flat:: --skip hht::"
 groups() {
     local el=crates/trackdyn-solver/src/model/element
     case "$1" in
     elements) echo "$el/*.rs|trackdyn-solver|-|$element_wider" ;;
     beam | shape | semi_infinite) echo "$el/$1.rs|trackdyn-solver|-|$element_wider" ;;
-    observe) echo "crates/trackdyn-solver/src/run/envelope.rs|trackdyn-solver,trackdyn-tests,trackdyn-cli|validation end_to_end|$all3|$full_tests" ;;
+    observe) echo "crates/trackdyn-solver/src/run/envelope.rs crates/trackdyn-solver/src/run/observe.rs|trackdyn-solver,trackdyn-tests,trackdyn-cli|validation end_to_end|$all3|$full_tests|$slow_skipped" ;;
+    contact | irregularity) echo "crates/trackdyn-solver/src/model/$1.rs|trackdyn-solver|-|$element_wider" ;;
     results) echo "crates/trackdyn-solver/src/run/results.rs|$all3|validation end_to_end|$all3|$full_tests" ;;
     table) echo "crates/trackdyn-study/src/table.rs|trackdyn-study,trackdyn-cli|end_to_end|$all3|$full_tests" ;;
     *)
-        echo "mutants.sh: unknown group $1 (elements, beam, shape, semi_infinite, observe, results, table)" >&2
+        echo "mutants.sh: unknown group $1 (elements, beam, shape, semi_infinite, contact, irregularity, observe, results, table)" >&2
         return 2
         ;;
     esac
@@ -220,18 +234,19 @@ if [ "${1:-}" = groups ]; then
         name="${g%%@*}" shard=""
         [ "$name" = "$g" ] || shard="${g#*@}"
         spec="$(groups "$name")"
-        IFS='|' read -r glob packages tests wide_packages wide_tests <<<"$spec"
+        IFS='|' read -r glob packages tests wide_packages wide_tests harness <<<"$spec"
+        read -ra globs <<<"$glob" # a group may name several files (no glob expansion here)
         dir="$base/${g//\//-}"
         # "-": the unit tests only (MUTANTS_TESTS non-empty, so `--lib`, but no target).
         [ "$tests" = - ] && tests=" "
         MUTANTS_SHARD="$shard" MUTANTS_PACKAGES="$packages" MUTANTS_TESTS="$tests" \
-            run_mutants "$(left)" "$dir" "$glob" || status=$?
+            MUTANTS_HARNESS="$harness" run_mutants "$(left)" "$dir" "${globs[@]}" || status=$?
         summary "$dir" "$g (group tests)"
         missed="$dir/mutants.out/missed.txt"
         if [ -s "$missed" ] && [ "$(left)" -ge 1 ]; then
             # The survivors against the wider tests (the shard is already chosen by name).
             MUTANTS_SHARD="" MUTANTS_RE="$(names_re "$missed")" MUTANTS_PACKAGES="$wide_packages" \
-                MUTANTS_TESTS="$wide_tests" run_mutants "$(left)" "$dir-wider" "$glob" || status=$?
+                MUTANTS_TESTS="$wide_tests" MUTANTS_HARNESS="" run_mutants "$(left)" "$dir-wider" "${globs[@]}" || status=$?
             summary "$dir-wider" "$g survivors (wider tests)"
         fi
         total "$dir" "$g"
@@ -250,7 +265,8 @@ if [ "${1:-}" = recheck ]; then
     status=0
     for g in "$@"; do
         name="${g%%@*}"
-        IFS='|' read -r glob packages tests _ <<<"$(groups "$name")"
+        IFS='|' read -r glob packages tests _ _ harness <<<"$(groups "$name")"
+        read -ra globs <<<"$glob"
         dir="$base/${g//\//-}"
         missed="$dir/mutants.out/missed.txt"
         [ -f "$dir-wider/mutants.out/missed.txt" ] && missed="$dir-wider/mutants.out/missed.txt"
@@ -260,7 +276,7 @@ if [ "${1:-}" = recheck ]; then
         fi
         [ "$tests" = - ] && tests=" "
         MUTANTS_SHARD="" MUTANTS_RE="$(names_re "$missed")" MUTANTS_PACKAGES="$packages" \
-            MUTANTS_TESTS="$tests" run_mutants "$budget_min" "$dir-recheck" "$glob" || status=$?
+            MUTANTS_TESTS="$tests" MUTANTS_HARNESS="$harness" run_mutants "$budget_min" "$dir-recheck" "${globs[@]}" || status=$?
         summary "$dir-recheck" "$g survivors rechecked"
     done
     exit "$status"
