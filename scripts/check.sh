@@ -12,8 +12,10 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 cargo fmt --all -- --check
 cargo clippy --release --workspace --all-targets -- -D warnings
-# The crates' docs: their intra-doc links must resolve (each crate denies broken ones).
-cargo doc --release --no-deps --workspace --quiet
+# The crates' docs: their intra-doc links must resolve (each crate denies broken ones), and
+# no other rustdoc warning is let through (an unclosed HTML tag, a public doc linking a
+# private item).
+RUSTDOCFLAGS="-D warnings" cargo doc --release --no-deps --workspace --quiet
 python3 scripts/check_cycles.py crates/*/src
 if [ "${TRACKDYN_SKIP_PYTHON:-0}" != 1 ]; then
     py=target/pyenv/bin/python

@@ -25,7 +25,8 @@ use crate::progress::Reporter;
 pub struct Args {
     /// Study file (JSON, or TOML for a name ending in .toml).
     study: PathBuf,
-    /// Output directory. Default: results/<study name> (when the name is a plain file name).
+    /// Output directory. Default: results/NAME, NAME being the study's name (when it is a
+    /// plain file name).
     #[arg(long, short, value_name = "DIR")]
     out: Option<PathBuf>,
     /// Worker threads, at least 1. Default: the available cores. More than the available cores

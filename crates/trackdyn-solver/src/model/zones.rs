@@ -42,8 +42,9 @@ pub enum End {
 }
 
 impl Zones {
-    /// The index of the zone holding x \[m\] (a point within [`MERGE_TOL`] of a zone's start
-    /// belongs to it; the track end belongs to a zone that ends there), if any.
+    /// The index of the zone holding x \[m\] (a point within the mesh's merge tolerance,
+    /// 1e-6 m, of a zone's start belongs to it; the track end belongs to a zone that ends
+    /// there), if any.
     pub fn index_at(&self, x: f64) -> Option<usize> {
         self.list.iter().position(|z| {
             z.to > z.from
