@@ -7,7 +7,10 @@
 # as quiet as it can be (on a loaded machine the wall time says little; the CPU time holds
 # better). Exit status 1 when an estimate is off by more than the factor.
 #
-#   [TRACKDYN=path/to/trackdyn] bash scripts/plan_estimate_check.sh [-j JOBS] [STUDY...]
+#   [TRACKDYN=path/to/trackdyn] bash scripts/plan_estimate_check.sh [-j JOBS] [--set PATH=VALUE]... [STUDY...]
+#
+# Each --set is given to both `plan` and `run` (e.g. --set solver.accuracy=fine to check
+# the estimate at the fine step).
 #
 # Default studies: the report's 141-run sweep (rigid contact, lane groups of 8), the
 # 10,000-run study (6 m track: set-up and short runs), the car build-up (trains of 1 to 8 cars)
@@ -16,7 +19,15 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 jobs=2
-if [ "${1:-}" = "-j" ]; then jobs="$2"; shift 2; fi
+sets=()
+while [ $# -gt 0 ]; do
+    case "$1" in
+    -j) jobs="$2"; shift 2 ;;
+    --set) sets+=(--set "$2"); shift 2 ;;
+    --set=*) sets+=(--set "${1#--set=}"); shift ;;
+    *) break ;;
+    esac
+done
 studies=("$@")
 if [ ${#studies[@]} -eq 0 ]; then
     studies=(studies/seed-report/figures-6-7.json studies/examples/ten-thousand-runs.json
@@ -28,14 +39,14 @@ py=python3
 [ -x target/pyenv/bin/python ] && py=target/pyenv/bin/python
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
-echo "machine: $(nproc) cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | xargs), load $(cut -d' ' -f1-3 /proc/loadavg); $jobs threads"
+echo "machine: $(nproc) cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | xargs), load $(cut -d' ' -f1-3 /proc/loadavg); $jobs threads${sets[*]:+; ${sets[*]}}"
 printf '%-45s %8s %10s %10s %10s %10s %7s %7s %s\n' study runs est_cpu_s cpu_s est_wall_s wall_s cpu_r wall_r within_2x
 bad=0
 for s in "${studies[@]}"; do
-    "$bin" plan "$s" --json --jobs "$jobs" >"$tmp/plan.json"
+    "$bin" plan "$s" --json --jobs "$jobs" "${sets[@]}" >"$tmp/plan.json"
     out="$tmp/out"
     rm -rf "$out"
-    /usr/bin/time -f "%e %U %S" -o "$tmp/time" "$bin" run "$s" --out "$out" --jobs "$jobs" --quiet >/dev/null
+    /usr/bin/time -f "%e %U %S" -o "$tmp/time" "$bin" run "$s" --out "$out" --jobs "$jobs" --quiet "${sets[@]}" >/dev/null
     line=$("$py" - "$tmp/plan.json" "$tmp/time" "$s" <<'EOF'
 import json, sys
 plan = json.load(open(sys.argv[1]))
