@@ -129,15 +129,19 @@ fn lane_solve_matches_dense_solve() {
 }
 
 /// The lane products M·x and y + C·x are bitwise the scalar products per lane, including the
-/// signs of zero (zero rows, −0.0 entries, −0.0 in y).
+/// signs of zero (zero rows, −0.0 entries, −0.0 in y), for matrices with an empty row and
+/// without.
 #[test]
 fn lane_products_are_bitwise_the_scalar_products() {
     let mut rng = Rng(crate::rng::SplitMix64::new(3));
-    for b in [1, 3, 9, 16] {
+    for (b, empty_row) in [1, 3, 9, 16].into_iter().flat_map(|b| [(b, true), (b, false)]) {
         let n = 4 * b + 11;
         let mut a = random_spd(&mut rng, n, b);
-        a.fix(n / 2, 0.0); // an empty row and column
+        if empty_row {
+            a.fix(n / 2, 0.0); // an empty row and column
+        }
         let sp = a.to_sparse();
+        assert_eq!(sp.rows.len() < n, empty_row, "b={b}: the case meant");
         for lanes in 1..=9 {
             let vec_with_zeros = |rng: &mut Rng| {
                 let mut v = random_vector(rng, n);
@@ -166,7 +170,8 @@ fn lane_products_are_bitwise_the_scalar_products() {
 }
 
 /// The sign of an all-zero row sum follows the scalar sum's start: with positive entries and
-/// x = y = −0.0, y + A·x is −0.0 exactly when the sum starts at −0.0 as `Iterator::sum` does.
+/// x = y = −0.0, y + A·x is −0.0 exactly when the sum starts at −0.0 as `Iterator::sum` does;
+/// and A·x is +0.0 there (the cleared y's +0.0 plus the −0.0 sum), not the sum.
 #[test]
 fn lane_products_keep_the_sign_of_zero_sums() {
     let mut a = SymBanded::zeros(7, 2);
@@ -177,14 +182,20 @@ fn lane_products_keep_the_sign_of_zero_sums() {
     let minus_zero = vec![-0.0; 7];
     let mut want = minus_zero.clone();
     sp.mul_add(&minus_zero, &mut want);
+    let mut want_mul = minus_zero.clone();
+    sp.mul(&minus_zero, &mut want_mul);
+    assert!(want_mul.iter().all(|v| v.to_bits() == 0.0f64.to_bits()), "the scalar M·(−0) is +0");
     for level in SimdLevel::available() {
         for lanes in 1..=9 {
             let xs = vec![minus_zero.clone(); lanes];
             let x = block(7, &xs, level);
             let mut y = block(7, &xs, level);
             sp.mul_add_lanes(&x, &mut y);
+            let mut z = block(7, &xs, level);
+            sp.mul_lanes(&x, &mut z);
             for l in 0..lanes {
                 assert_bitwise(&y.lane(l), &want, &format!("{level:?} lanes={lanes}"));
+                assert_bitwise(&z.lane(l), &want_mul, &format!("mul {level:?} lanes={lanes}"));
             }
         }
     }
