@@ -54,4 +54,25 @@ mod tests {
         assert!((ShapeRow::dot(&r.dn, &u) - 3.0 * s * s).abs() < 1e-14);
         assert!((ShapeRow::dot(&r.ddn, &u) - 6.0 * s).abs() < 1e-12);
     }
+
+    /// Any cubic w = c₀ + c₁s + c₂s² + c₃s³ is reproduced with its slope and curvature from
+    /// its four nodal values, every one of them nonzero (so each term of the interpolation
+    /// counts), at points across the element. The tolerances are a few ulps of the
+    /// magnitudes involved (w, w′ and w″ of order 1, 1/m and 10/m² on a 0.6 m element).
+    #[test]
+    fn hermite_reproduces_a_general_cubic() {
+        let (h, c) = (0.6, [0.7, -1.3, 2.9, -1.1]);
+        let w = |s: f64| c[0] + c[1] * s + c[2] * s * s + c[3] * s * s * s;
+        let dw = |s: f64| c[1] + 2.0 * c[2] * s + 3.0 * c[3] * s * s;
+        let ddw = |s: f64| 2.0 * c[2] + 6.0 * c[3] * s;
+        let u = [w(0.0), dw(0.0), w(h), dw(h)];
+        assert!(u.iter().all(|&v| v.abs() > 0.1), "every nodal value counts: {u:?}");
+        for k in 0..=8 {
+            let s = h * k as f64 / 8.0;
+            let r = hermite(s, h);
+            assert!((ShapeRow::dot(&r.n, &u) - w(s)).abs() < 1e-14, "w at s = {s}");
+            assert!((ShapeRow::dot(&r.dn, &u) - dw(s)).abs() < 1e-13, "w' at s = {s}");
+            assert!((ShapeRow::dot(&r.ddn, &u) - ddw(s)).abs() < 1e-12, "w'' at s = {s}");
+        }
+    }
 }
