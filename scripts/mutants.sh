@@ -8,6 +8,7 @@
 #   scripts/mutants.sh [BUDGET_MINUTES] [FILE_GLOB...]   one run over the globs (default: all)
 #   scripts/mutants.sh groups [BUDGET_MINUTES] [GROUP...] the recorded run: each file with the
 #                                                        tests that guard it (see `groups` below)
+#   scripts/mutants.sh rest [BUDGET_MINUTES] GROUP...     the mutants a recorded run did not reach
 #   scripts/mutants.sh recheck [BUDGET_MINUTES] GROUP...  the survivors of a recorded run again
 #
 # BUDGET_MINUTES (default 240) bounds the run (with `groups`, the whole sequence): when it is
@@ -60,12 +61,13 @@ summary() {
     fi
 }
 
-# The figures of a group: its run in $1 and, where there is one, the re-run of its survivors
-# in $1-wider (what that re-run catches counts as caught; what it misses is a survivor).
-total() {
+# The counts "caught timeout missed unviable" of the run in $1 and, where there is one, the
+# re-run of its survivors in $1-wider (what that re-run catches counts as caught; what it
+# misses is a survivor).
+counts() {
     local c t m u
     count() { grep -c . "$1" 2>/dev/null || true; }
-    [ -f "$1/mutants.out/outcomes.json" ] || return 0
+    [ -f "$1/mutants.out/outcomes.json" ] || { echo "0 0 0 0"; return 0; }
     c=$(count "$1/mutants.out/caught.txt")
     t=$(count "$1/mutants.out/timeout.txt")
     u=$(count "$1/mutants.out/unviable.txt")
@@ -75,6 +77,17 @@ total() {
         t=$((t + $(count "$1-wider/mutants.out/timeout.txt")))
         m=$(count "$1-wider/mutants.out/missed.txt")
     fi
+    echo "$c $t $m $u"
+}
+
+# The figures of a group: its run in $1 with its survivors' re-run, and the run of the
+# mutants that the first did not reach in $1-rest (`rest`) with its own.
+total() {
+    local c t m u c2 t2 m2 u2
+    [ -f "$1/mutants.out/outcomes.json" ] || return 0
+    read -r c t m u <<<"$(counts "$1")"
+    read -r c2 t2 m2 u2 <<<"$(counts "$1-rest")"
+    c=$((c + c2)) t=$((t + t2)) m=$((m + m2)) u=$((u + u2))
     local v=$((c + t + m))
     [ "$v" -gt 0 ] || return 0
     local score=$(((c + t) * 1000 / v))
@@ -248,6 +261,62 @@ if [ "${1:-}" = groups ]; then
             MUTANTS_SHARD="" MUTANTS_RE="$(names_re "$missed")" MUTANTS_PACKAGES="$wide_packages" \
                 MUTANTS_TESTS="$wide_tests" MUTANTS_HARNESS="" run_mutants "$(left)" "$dir-wider" "${globs[@]}" || status=$?
             summary "$dir-wider" "$g survivors (wider tests)"
+        fi
+        total "$dir" "$g"
+    done
+    exit "$status"
+fi
+
+# rest [BUDGET_MINUTES] GROUP...: the mutants of each group (or shard) that its recorded run
+# did not reach before its budget ran out, tested with the group's tests into DIR-rest (and
+# its survivors with the wider tests into DIR-rest-wider); `total` then counts both runs.
+if [ "${1:-}" = rest ]; then
+    shift
+    budget_min="${1:-60}"
+    shift || true
+    base="${MUTANTS_OUT:-target}/mutants"
+    deadline=$(($(date +%s) + budget_min * 60))
+    left() { echo $(((deadline - $(date +%s)) / 60)); }
+    status=0
+    for g in "$@"; do
+        name="${g%%@*}" shard=""
+        [ "$name" = "$g" ] || shard="${g#*@}"
+        IFS='|' read -r glob packages tests wide_packages wide_tests harness <<<"$(groups "$name")"
+        read -ra globs <<<"$glob"
+        dir="$base/${g//\//-}"
+        if [ ! -f "$dir/mutants.out/outcomes.json" ]; then
+            echo "mutants.sh: ${g}: no recorded run (run \`groups\` first)" >&2
+            status=2
+            continue
+        fi
+        mkdir -p "$dir-rest"
+        list=(cargo mutants --list --no-shuffle)
+        for f in "${globs[@]}"; do list+=(--file "$f"); done
+        [ -z "$shard" ] || list+=(--shard "$shard" --sharding round-robin)
+        "${list[@]}" >"$dir-rest/all.txt"
+        python3 - "$dir/mutants.out/outcomes.json" "$dir-rest/all.txt" >"$dir-rest/names.txt" <<'PY'
+import json, sys
+tested = {o["scenario"]["Mutant"]["name"] for o in json.load(open(sys.argv[1]))["outcomes"]
+          if isinstance(o.get("scenario"), dict) and "Mutant" in o["scenario"]}
+for line in open(sys.argv[2]):
+    if line.strip() and line.rstrip("\n") not in tested:
+        print(line.rstrip("\n"))
+PY
+        n=$(grep -c . "$dir-rest/names.txt" || true)
+        echo "mutants.sh: ${g}: $n of $(grep -c . "$dir-rest/all.txt") mutants not reached by its run"
+        if [ "$n" -gt 0 ] && [ "$(left)" -ge 1 ]; then
+            [ "$tests" = - ] && tests=" "
+            MUTANTS_SHARD="" MUTANTS_RE="$(names_re "$dir-rest/names.txt")" MUTANTS_PACKAGES="$packages" \
+                MUTANTS_TESTS="$tests" MUTANTS_HARNESS="$harness" \
+                run_mutants "$(left)" "$dir-rest" "${globs[@]}" || status=$?
+            summary "$dir-rest" "$g rest (group tests)"
+            missed="$dir-rest/mutants.out/missed.txt"
+            if [ -s "$missed" ] && [ "$(left)" -ge 1 ]; then
+                MUTANTS_SHARD="" MUTANTS_RE="$(names_re "$missed")" MUTANTS_PACKAGES="$wide_packages" \
+                    MUTANTS_TESTS="$wide_tests" MUTANTS_HARNESS="" \
+                    run_mutants "$(left)" "$dir-rest-wider" "${globs[@]}" || status=$?
+                summary "$dir-rest-wider" "$g rest survivors (wider tests)"
+            fi
         fi
         total "$dir" "$g"
     done
