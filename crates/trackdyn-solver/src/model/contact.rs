@@ -199,6 +199,22 @@ mod tests {
         assert_eq!(law.force(-1e-6), (0.0, 0.0));
     }
 
+    /// Only the rigid law is rigid; it has no spring (force NaN, no compression) and is
+    /// infinitely stiff under any load, as its docs say.
+    #[test]
+    fn the_rigid_law_alone_is_rigid_and_infinitely_stiff() {
+        let springs =
+            [ContactLaw::Linear { stiffness: 2.0e9, separation: true }, ContactLaw::Hertz { coefficient: 8.0e10 }];
+        assert!(ContactLaw::Rigid.is_rigid());
+        assert!(springs.iter().all(|l| !l.is_rigid()), "{springs:?}");
+        for load in [0.0, 1.0e5] {
+            assert_eq!(ContactLaw::Rigid.stiffness_at(load), f64::INFINITY);
+            assert_eq!(ContactLaw::Rigid.compression(load), 0.0);
+        }
+        let (f, k) = ContactLaw::Rigid.force(1e-6);
+        assert!(f.is_nan() && k.is_nan(), "{f} {k}");
+    }
+
     #[test]
     fn linear_law_pulls_only_without_separation() {
         let pulls = ContactLaw::Linear { stiffness: 1e9, separation: false };
