@@ -188,9 +188,10 @@ run_mutants() {
 # test set (packages, targets) that a mutant the group's tests miss is re-run with before it
 # counts as a survivor. The element matrices are checked by the solver's unit tests
 # (quadrature of the shape functions), then by the static and moving-load validations that
-# assemble whole tracks; the contact laws (stiffness per tread, static compression) and the
-# irregularities (each spectrum's formula, profiles, dips) likewise by the solver's unit tests,
-# then the validations that run them; the observers (envelope.rs and observe.rs) by the validation tests that compare a run's peaks and
+# assemble whole tracks; the contact laws (stiffness per tread, static compression) likewise by
+# the solver's unit tests; the irregularities by their unit tests (each spectrum's formula,
+# profiles, dips) with the validation module that checks a drawn profile's spectrum (Welch),
+# rms and interpolation (the unit tests alone leave the random draw unchecked); the observers (envelope.rs and observe.rs) by the validation tests that compare a run's peaks and
 # histories with hand calculations and independent solutions; the results by the study-row
 # test; the table by the study-row, runner, recovery and reader-fuzz tests. The wider set of
 # the last three is every test of the three crates.
@@ -211,7 +212,8 @@ groups() {
     elements) echo "$el/*.rs|trackdyn-solver|-|$element_wider" ;;
     beam | shape | semi_infinite) echo "$el/$1.rs|trackdyn-solver|-|$element_wider" ;;
     observe) echo "crates/trackdyn-solver/src/run/envelope.rs crates/trackdyn-solver/src/run/observe.rs|trackdyn-solver,trackdyn-tests,trackdyn-cli|validation end_to_end|$all3|$full_tests|$slow_skipped" ;;
-    contact | irregularity) echo "crates/trackdyn-solver/src/model/$1.rs|trackdyn-solver|-|$element_wider" ;;
+    contact) echo "crates/trackdyn-solver/src/model/contact.rs|trackdyn-solver|-|$element_wider" ;;
+    irregularity) echo "crates/trackdyn-solver/src/model/irregularity.rs|trackdyn-solver,trackdyn-tests|validation|$element_wider|irregularity::" ;;
     results) echo "crates/trackdyn-solver/src/run/results.rs|$all3|validation end_to_end|$all3|$full_tests" ;;
     table) echo "crates/trackdyn-study/src/table.rs|trackdyn-study,trackdyn-cli|end_to_end|$all3|$full_tests" ;;
     *)
