@@ -203,15 +203,16 @@ full_tests="$(echo $full_tests)" # one line: a group is one line
 all3=trackdyn-solver,trackdyn-study,trackdyn-tests,trackdyn-cli
 element_wider="trackdyn-solver,trackdyn-tests|validation"
 # The validation modules that take most of the binary's minute (convergence ladders, the step
-# rule, the flats, HHT): the observers' first pass leaves them out (about 18 s instead of 80);
-# their survivors are re-run with every test.
+# rule, the flats, HHT): the observers' first pass leaves them out (about 18 s instead of 80),
+# and the end-to-end tests (a rebuild of the CLI per mutant); their survivors are re-run with
+# every test.
 slow_skipped="--skip contact_convergence:: --skip time_step_rule:: --skip step_conformance:: --skip wheel_flat:: --skip hht::"
 groups() {
     local el=crates/trackdyn-solver/src/model/element
     case "$1" in
     elements) echo "$el/*.rs|trackdyn-solver|-|$element_wider" ;;
     beam | shape | semi_infinite) echo "$el/$1.rs|trackdyn-solver|-|$element_wider" ;;
-    observe) echo "crates/trackdyn-solver/src/run/envelope.rs crates/trackdyn-solver/src/run/observe.rs|trackdyn-solver,trackdyn-tests,trackdyn-cli|validation end_to_end|$all3|$full_tests|$slow_skipped" ;;
+    observe) echo "crates/trackdyn-solver/src/run/envelope.rs crates/trackdyn-solver/src/run/observe.rs|trackdyn-solver,trackdyn-tests|validation|$all3|$full_tests|$slow_skipped" ;;
     contact) echo "crates/trackdyn-solver/src/model/contact.rs|trackdyn-solver|-|$element_wider" ;;
     irregularity) echo "crates/trackdyn-solver/src/model/irregularity.rs|trackdyn-solver,trackdyn-tests|validation|$element_wider|irregularity::" ;;
     results) echo "crates/trackdyn-solver/src/run/results.rs|$all3|validation end_to_end|$all3|$full_tests" ;;
