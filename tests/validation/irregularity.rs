@@ -31,20 +31,29 @@ fn invalid(v: serde_json::Value, track_length: f64) -> String {
 // ---------------------------------------------------------------------------------------
 // Cosine dip
 
+/// At two dip lengths (1 m alone cannot tell the length from its inverse in k = 2π/length or
+/// in the offset length/2).
 #[test]
 fn cosine_dip_matches_its_formula_and_its_own_finite_differences() {
-    let (a, ld, xc) = (0.5e-3, 1.0, 40.0);
+    for ld in [1.0, 2.4] {
+        cosine_dip_of_length(ld);
+    }
+}
+
+fn cosine_dip_of_length(ld: f64) {
+    let (a, xc) = (0.5e-3, 40.0);
     let irr = build(json!({"kind": "cosine_dip", "depth": a, "length": ld, "centre": xc}), 80.0);
     let k = 2.0 * PI / ld;
     // The formula of docs/irregularity.md, written out here.
     let r = |x: f64| if (x - xc).abs() < ld / 2.0 { a / 2.0 * (1.0 - (k * (x - xc + ld / 2.0)).cos()) } else { 0.0 };
-    for x in [39.6, 39.5 + 1e-9, 39.8, 40.0, 40.25, 40.49] {
+    for f in [-0.4, -0.5 + 1e-9, -0.2, 0.0, 0.25, 0.49] {
+        let x = xc + f * ld;
         let s = irr.at(x);
         let phase = k * (x - xc + ld / 2.0);
         // Round-off only: the same closed form evaluated in two ways.
-        assert!((s.r - r(x)).abs() <= 1e-18, "r({x}) = {} vs {}", s.r, r(x));
-        assert!((s.r1 - a / 2.0 * k * phase.sin()).abs() <= 1e-15, "r'({x})");
-        assert!((s.r2 - a / 2.0 * k * k * phase.cos()).abs() <= 1e-13, "r''({x})");
+        assert!((s.r - r(x)).abs() <= 1e-18, "ld {ld}: r({x}) = {} vs {}", s.r, r(x));
+        assert!((s.r1 - a / 2.0 * k * phase.sin()).abs() <= 1e-15, "ld {ld}: r'({x})");
+        assert!((s.r2 - a / 2.0 * k * k * phase.cos()).abs() <= 1e-13, "ld {ld}: r''({x})");
         // Central differences (away from the dip's ends, where r″ jumps): error h²/6·r‴ ≈
         // 1e-10·a·k³ with h = 1e-5 m, far below 1e-8·a·k.
         let h = 1e-5;
@@ -52,23 +61,23 @@ fn cosine_dip_matches_its_formula_and_its_own_finite_differences() {
             continue;
         }
         let fd1 = (irr.at(x + h).r - irr.at(x - h).r) / (2.0 * h);
-        assert!((fd1 - s.r1).abs() <= 1e-8 * a * k, "r'({x}) = {} vs FD {fd1}", s.r1);
+        assert!((fd1 - s.r1).abs() <= 1e-8 * a * k, "ld {ld}: r'({x}) = {} vs FD {fd1}", s.r1);
         let fd2 = (irr.at(x + h).r1 - irr.at(x - h).r1) / (2.0 * h);
-        assert!((fd2 - s.r2).abs() <= 1e-8 * a * k * k, "r''({x}) = {} vs FD {fd2}", s.r2);
+        assert!((fd2 - s.r2).abs() <= 1e-8 * a * k * k, "ld {ld}: r''({x}) = {} vs FD {fd2}", s.r2);
     }
     // Outside the dip the rail is nominal; the dip's peak is its depth.
-    for x in [0.0, 39.5 - 1e-9, 40.5, 80.0, -3.0] {
-        assert_eq!(irr.at(x), Default::default(), "x = {x}");
+    for x in [0.0, xc - ld / 2.0 - 1e-9, xc + ld / 2.0, 80.0, -3.0] {
+        assert_eq!(irr.at(x), Default::default(), "ld {ld}: x = {x}");
     }
     assert!((irr.at(xc).r - a).abs() < 1e-18);
     assert_eq!(irr.shortest_wavelength(), Some(ld));
     assert!(irr.has_curvature());
     // Mean of r² over the dip: a²/4·(1 + 1/2) (mean of (1 − cos)²), so RMS = a·√(3/8).
     let rms = irr.rms(xc - ld / 2.0, xc + ld / 2.0);
-    assert!((rms / (a * (3.0_f64 / 8.0).sqrt()) - 1.0).abs() < 1e-12, "rms {rms}");
+    assert!((rms / (a * (3.0_f64 / 8.0).sqrt()) - 1.0).abs() < 1e-12, "ld {ld}: rms {rms}");
     // Over a window 10 times longer the mean square is 10 times smaller.
     let rms10 = irr.rms(xc - 5.0 * ld, xc + 5.0 * ld);
-    assert!((rms10 / (a * (3.0_f64 / 80.0).sqrt()) - 1.0).abs() < 1e-12, "rms {rms10}");
+    assert!((rms10 / (a * (3.0_f64 / 80.0).sqrt()) - 1.0).abs() < 1e-12, "ld {ld}: rms {rms10}");
 }
 
 #[test]
@@ -302,6 +311,10 @@ fn interpolation_at_mid_cell_follows_the_definition() {
     let irr = random("fra_class_4", 1.0, 30.0, 11, 40.0, 6.0);
     let h = irr.grid_step().unwrap();
     let nodes = (40.0 / h).round() as usize;
+    // The grid spans the 40 m track in whole cells, 16 or more to the 1 m shortest wave
+    // (docs/irregularity.md): a grid of a few huge cells would pass the loop below vacuously.
+    assert!(h > 0.0 && h <= 1.0 / 16.0, "grid step {h} m");
+    assert!(nodes >= 640 && (nodes as f64 * h - 40.0).abs() < 1e-9, "{nodes} cells of {h} m");
     let (mut err, mut scale) = ([0.0_f64; 3], [0.0_f64; 3]);
     for i in 0..nodes {
         let x = (i as f64 + 0.5) * h;

@@ -518,6 +518,25 @@ mod tests {
     use super::*;
     use crate::params::SPECTRUM_NAMES;
 
+    /// A zero wavelength_min is refused once, as not > 0, and not also as "too short for the
+    /// track" (its grid of infinitely many nodes is not a second fault of the user's).
+    #[test]
+    fn a_zero_shortest_wavelength_is_refused_once() {
+        let p = IrregularityParams::Random {
+            spectrum: Spectrum::GermanLow,
+            wavelength_min: 0.0,
+            wavelength_max: 30.0,
+            seed: 1,
+            components: None,
+            ramp_length: None,
+        };
+        let mut ck = Checker::default();
+        assert!(Irregularity::validate(&p, 80.0, "track.irregularity", &mut ck).is_none());
+        let e = ck.finish().unwrap_err().to_string();
+        assert!(e.contains("track.irregularity.wavelength_min: must be a finite number > 0"), "{e}");
+        assert_eq!(e.matches("wavelength_min").count(), 1, "{e}");
+    }
+
     #[test]
     fn every_spectrum_name_parses_to_its_own_spectrum() {
         let parsed: Vec<Spectrum> =
