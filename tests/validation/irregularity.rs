@@ -308,13 +308,14 @@ fn random_profile_interpolation_is_c2_and_follows_the_harmonic_sum() {
 /// the cell's two points, with the cell's slope.
 #[test]
 fn interpolation_at_mid_cell_follows_the_definition() {
-    let irr = random("fra_class_4", 1.0, 30.0, 11, 40.0, 6.0);
+    // λ_min = 0.8 m, not 1 m, where λ_min and 1/λ_min would give the same grid.
+    let irr = random("fra_class_4", 0.8, 30.0, 11, 40.0, 6.0);
     let h = irr.grid_step().unwrap();
     let nodes = (40.0 / h).round() as usize;
-    // The grid spans the 40 m track in whole cells, 16 or more to the 1 m shortest wave
+    // The grid spans the 40 m track in whole cells, 16 or more to the shortest wave
     // (docs/irregularity.md): a grid of a few huge cells would pass the loop below vacuously.
-    assert!(h > 0.0 && h <= 1.0 / 16.0, "grid step {h} m");
-    assert!(nodes >= 640 && (nodes as f64 * h - 40.0).abs() < 1e-9, "{nodes} cells of {h} m");
+    assert!(h > 0.0 && h <= 0.8 / 16.0, "grid step {h} m");
+    assert!(nodes >= 800 && (nodes as f64 * h - 40.0).abs() < 1e-9, "{nodes} cells of {h} m");
     let (mut err, mut scale) = ([0.0_f64; 3], [0.0_f64; 3]);
     for i in 0..nodes {
         let x = (i as f64 + 0.5) * h;
