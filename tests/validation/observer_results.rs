@@ -3,7 +3,8 @@
 //! over the static wheel load (M_s + M_w)·g written here, the low-pass-filtered peak with a
 //! Butterworth filter written here from its analog prototype), the solver's filter against its
 //! exact frequency response, a car's body accelerations against its body-acceleration
-//! histories, and the track results (pad force, slab deflection, foundation load) of states set
+//! histories, the rms of the irregularity under the wheel against the dip at the wheel's
+//! recorded positions, and the track results (pad force, slab deflection, foundation load) of states set
 //! by hand against the spring-dashpot formulas.
 
 use crate::common;
@@ -146,6 +147,38 @@ fn contact_force_results_match_the_recorded_history() {
         r.contact_force_increase_filtered
     );
     assert_eq!(r.loss_of_contact, whole_min < 0.0);
+}
+
+/// The rms of the irregularity under the wheel (`irregularity_rms_m`) is that of the surface
+/// at the wheel's recorded positions over the steps in the window: a 0.5 mm cosine dip 1.2 m
+/// long, centred in the window of a 12 m track, crossed by a sprung mass at 40 m/s, against
+/// the dip's formula (docs/irregularity.md) written here, at the same samples (1e-12); and,
+/// the steps being uniform in x, against the spatial rms a·√(3/8)·√(ℓ/W) over the window W
+/// (within 1 %: the samples are a few mm apart, the dip hundreds of them long).
+#[test]
+fn irregularity_rms_is_that_of_the_surface_under_the_wheel_in_the_window() {
+    let (depth, ld, xc) = (0.5e-3, 1.2, 6.0);
+    let mut track = short_track(12.0);
+    track["irregularity"] = json!({"kind": "cosine_dip", "depth": depth, "length": ld, "centre": xc});
+    let m = model(json!({
+        "track": track,
+        "train": {"speed": 40.0, "gravity": G, "vehicles": [{"type": "sprung_mass", "load": 0.0,
+                  "sprung_mass": MS, "stiffness": 1.0e6, "damping": 2.0e4, "wheel_mass": MW}]}
+    }));
+    let out = trackdyn_solver::simulate_with_history(&m).unwrap();
+    let h = out.history.unwrap();
+    let front = column(&h, "front_position_m");
+    let (a, b) = m.output().window();
+    let r = |x: f64| {
+        if (x - xc).abs() < ld / 2.0 { depth / 2.0 * (1.0 - (2.0 * PI * (x - xc + ld / 2.0) / ld).cos()) } else { 0.0 }
+    };
+    let inside: Vec<f64> = front.iter().copied().filter(|&x| x >= a && x <= b).collect();
+    assert!(inside.len() > 500, "{} steps in the window", inside.len());
+    let want = (inside.iter().map(|&x| r(x) * r(x)).sum::<f64>() / inside.len() as f64).sqrt();
+    let got = out.results.irregularity_rms_m;
+    assert!(rel(got, want) < 1e-12, "irregularity_rms_m {got} m vs {want} m at the recorded positions");
+    let spatial = depth * (3.0_f64 / 8.0).sqrt() * (ld / (b - a)).sqrt();
+    assert!(rel(got, spatial) < 0.01, "irregularity_rms_m {got} m vs the spatial rms {spatial} m");
 }
 
 /// A car (body on two bogies, four wheels) crosses a 50 m track at 50 m/s; the run's body
