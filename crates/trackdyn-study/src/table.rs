@@ -451,3 +451,28 @@ pub fn write_runs(
     cols.push(wall_array(&rows));
     crate::parquet_file::write(path, &batch(path, cols)?, metadata)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn record(id: u64, status: Status, error: Option<&str>) -> RunRecord {
+        RunRecord { id: RunId(id), status, error: error.map(String::from), wall_time_s: 1.0, cells: vec![] }
+    }
+
+    /// A run's record can arrive twice (parts merged, a failed run retried): an ok record is
+    /// never replaced by a failed one; a failed record is replaced by an ok one, and by a
+    /// newer failure (its message is the latest).
+    #[test]
+    fn a_failed_record_never_replaces_an_ok_one() {
+        let mut s = Store::new();
+        s.insert(record(1, Status::Ok, None));
+        s.insert(record(1, Status::Failed, Some("a late failure")));
+        assert_eq!(s.records[&RunId(1)].status, Status::Ok);
+        s.insert(record(2, Status::Failed, Some("first")));
+        s.insert(record(2, Status::Failed, Some("second")));
+        assert_eq!(s.records[&RunId(2)].error.as_deref(), Some("second"));
+        s.insert(record(2, Status::Ok, None));
+        assert_eq!((s.records[&RunId(2)].status, s.records[&RunId(2)].error.as_deref()), (Status::Ok, None));
+    }
+}
