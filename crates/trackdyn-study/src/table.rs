@@ -460,6 +460,38 @@ mod tests {
         RunRecord { id: RunId(id), status, error: error.map(String::from), wall_time_s: 1.0, cells: vec![] }
     }
 
+    /// A one-row table holding run `id` (ok) and the result column `extra_count` of type `dt`.
+    fn one_row(id: &str, dt: DataType, values: ArrayRef) -> ParquetTable {
+        let schema = Arc::new(Schema::new(vec![
+            field("run_id", DataType::Utf8, false, "run", None),
+            field("status", DataType::Utf8, false, "run", None),
+            field("extra_count", dt, true, "result", Some("-")),
+        ]));
+        let cols: Vec<ArrayRef> =
+            vec![Arc::new(StringArray::from(vec![id])), Arc::new(StringArray::from(vec!["ok"])), values];
+        let batch = RecordBatch::try_new(schema.clone(), cols).unwrap();
+        ParquetTable { schema, batches: vec![batch], metadata: Default::default(), digest: 0 }
+    }
+
+    /// A column's type is fixed by the first table that holds a value in it: a later part where
+    /// the same column is all null, written with another type (a part whose runs all lacked
+    /// it), does not retype it; a column seen only as nulls takes the type of the next part.
+    #[test]
+    fn a_column_keeps_the_type_of_its_first_values() {
+        let path = Path::new("part.parquet");
+        let (a, b) = (RunId(1).to_string(), RunId(2).to_string());
+        let mut s = Store::new();
+        s.read_table(path, &one_row(&a, DataType::Int64, Arc::new(Int64Array::from(vec![3])))).unwrap();
+        s.read_table(path, &one_row(&b, DataType::Float64, Arc::new(Float64Array::from(vec![None::<f64>])))).unwrap();
+        let i = s.registry.id("extra_count", "-", Kind::F64);
+        assert_eq!(s.registry.get(i).kind, Kind::U64);
+        let mut t = Store::new();
+        t.read_table(path, &one_row(&a, DataType::Float64, Arc::new(Float64Array::from(vec![None::<f64>])))).unwrap();
+        t.read_table(path, &one_row(&b, DataType::Int64, Arc::new(Int64Array::from(vec![3])))).unwrap();
+        let i = t.registry.id("extra_count", "-", Kind::F64);
+        assert_eq!(t.registry.get(i).kind, Kind::U64);
+    }
+
     /// A run's record can arrive twice (parts merged, a failed run retried): an ok record is
     /// never replaced by a failed one; a failed record is replaced by an ok one, and by a
     /// newer failure (its message is the latest).
