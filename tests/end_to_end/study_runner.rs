@@ -371,6 +371,40 @@ fn parameter_columns_have_the_type_of_their_values() {
     assert_eq!(got, want(2));
 }
 
+/// A study's `outputs` keep the result columns it names (a `*` matching any characters) and
+/// always `steps` and `dt_s`, beside the run columns and the swept parameters; the other
+/// result columns are left out, and what is kept equals the table of the same study without
+/// `outputs`.
+#[test]
+fn outputs_keep_the_named_result_columns_and_always_steps_and_dt() {
+    let spec = |outputs: Option<Value>| {
+        let mut v = json!({"name": "outs", "model": short_model(),
+                           "sweep": {"parameter": "train.speed", "values": [40.0, 50.0]}});
+        if let Some(o) = outputs {
+            v["outputs"] = o;
+        }
+        Study::from_spec(serde_json::from_value::<StudySpec>(v).unwrap(), &short_model()).unwrap()
+    };
+    let (all, some) = (spec(None), spec(Some(json!(["impact_factor", "wheel_0.contact_force_*"]))));
+    let (da, ds) = (tmp(), tmp());
+    let ta = read(&run_study(&all, da.path(), &opts(1), &mut Silent).unwrap().table);
+    let ts = read(&run_study(&some, ds.path(), &opts(1), &mut Silent).unwrap().table);
+    let names = |t: &RecordBatch| t.schema().fields().iter().map(|f| f.name().clone()).collect::<Vec<_>>();
+    let (na, ns) = (names(&ta), names(&ts));
+    for n in ["run_id", "status", "train.speed", "steps", "dt_s", "impact_factor", "wall_time_s"] {
+        assert!(ns.iter().any(|c| c == n), "{n} missing from {ns:?}");
+    }
+    assert!(ns.iter().any(|c| c.starts_with("wheel_0.contact_force_")), "no wheel_0.contact_force_* in {ns:?}");
+    for n in ["contact_force_max_n", "rail_deflection_max_m", "pad_force_max_n"] {
+        assert!(na.iter().any(|c| c == n) && !ns.iter().any(|c| c == n), "{n}: kept by outputs, or absent without");
+    }
+    assert!(ns.len() < na.len());
+    for n in ns.iter().filter(|n| *n != "wall_time_s") {
+        let (x, y) = (ts.column_by_name(n).unwrap(), ta.column_by_name(n).unwrap());
+        assert_eq!(x.to_data(), y.to_data(), "column {n} differs from the study without outputs");
+    }
+}
+
 /// Every column but the wall time equal, the floats bit for bit (nulls in the same rows).
 fn assert_same_bits(a: &RecordBatch, b: &RecordBatch) {
     assert_eq!(a.schema().fields(), b.schema().fields(), "schemas differ");
