@@ -210,19 +210,25 @@ enum Binding {
 /// automatic step"); 64 keeps a margin over that.
 const STANDARD_CONTACT_DIVISOR: f64 = 1.25;
 
+/// How the rule treats a contact spring under the accuracy it applies: the steps per period of
+/// the contact frequency, and the pinned–pinned frequency it resolves with as many (0 for
+/// none). Under [`Accuracy::Fine`] `steps_per_period` and the pinned–pinned mode; under
+/// [`Accuracy::Standard`] `steps_per_period`/1.25 and no pinned–pinned mode.
+fn contact_terms(s: &SolverParams, f: &Frequencies) -> (f64, f64) {
+    match effective_accuracy(s.accuracy, f) {
+        Accuracy::Fine => (s.steps_per_period, f.pinned),
+        Accuracy::Standard => (s.steps_per_period / STANDARD_CONTACT_DIVISOR, 0.0),
+    }
+}
+
 /// The automatic step before its rounding onto the grid, and what sets it: the smallest of the
-/// element-crossing bound `dt_elem` and 1/(n·f) over the frequencies, with n as `accuracy`
-/// says. Under [`Accuracy::Fine`] every n is `steps_per_period` and the pinned–pinned mode
-/// counts: the smallest 1/(n·f) is 1/(n·f_max), the rule of one highest frequency. Under
-/// [`Accuracy::Standard`] the contact frequency has `steps_per_period`/1.25 and the
-/// pinned–pinned mode does not count. On a tie
-/// the flat is blamed before the irregularity, and both before the speed.
-fn automatic_step(s: &SolverParams, f: &Frequencies, dt_elem: f64) -> (f64, Binding) {
+/// element-crossing bound `dt_elem` and 1/(n·f) over the frequencies, with `steps_per_period`
+/// for the track's modes, the irregularity and the flat, and `n_contact` for the contact and
+/// the pinned–pinned frequency `pinned` ([`contact_terms`]). Under [`Accuracy::Fine`] every n
+/// is `steps_per_period`, so the smallest 1/(n·f) is 1/(n·f_max), the rule of one highest
+/// frequency. On a tie the flat is blamed before the irregularity, and both before the speed.
+fn automatic_step(s: &SolverParams, f: &Frequencies, (n_contact, pinned): (f64, f64), dt_elem: f64) -> (f64, Binding) {
     let n = s.steps_per_period;
-    let (n_contact, pinned) = match effective_accuracy(s.accuracy, f) {
-        Accuracy::Fine => (n, f.pinned),
-        Accuracy::Standard => (n / STANDARD_CONTACT_DIVISOR, 0.0),
-    };
     let terms = [
         (f.flat, n, Binding::Flat),
         (f.irregularity, n, Binding::Irregularity),
@@ -280,12 +286,10 @@ pub(crate) fn time_stepping(s: &SolverParams, track: &Track, train: &Train) -> R
     let h = track.min_element_length();
     let f = frequencies(track, train)?;
     let f_max = f.highest();
-    let f_auto = match effective_accuracy(s.accuracy, &f) {
-        Accuracy::Fine => f_max.max(f.pinned),
-        Accuracy::Standard => f_max,
-    };
+    let contact = contact_terms(s, &f);
+    let f_auto = f_max.max(contact.1);
     let dt_elem = h / (v * s.steps_per_element);
-    let (dt_auto, binding) = automatic_step(s, &f, dt_elem);
+    let (dt_auto, binding) = automatic_step(s, &f, contact, dt_elem);
     let blamed = blame(track, train, binding);
     let (dt, path, value) = match s.time_step {
         None => (grid_time_step(dt_auto).map_or(dt_auto, |g| g.0), blamed.0.as_str(), blamed.1),
