@@ -12,6 +12,7 @@
 //! 110 m/s by 0.0004 (0.05036 against 0.04791 at dt/4, a peak force 0.23 % apart). The
 //! measured differences are printed (`--nocapture`).
 
+use crate::common;
 use serde_json::json;
 use trackdyn_solver::{Model, ModelParams, simulate};
 
@@ -32,7 +33,7 @@ fn build(
 
 /// (peak contact force \[N\], impact factor \[-\], time step \[s\]) at `speed`.
 fn peaks(speed: f64, dt: Option<f64>) -> (f64, f64, f64) {
-    let m = build(speed, &json!({"law": "hertz", "wheel_radius": 0.43}), |v| {
+    let m = build(speed, &common::contact("hertz"), |v| {
         if let Some(dt) = dt {
             v["solver"]["time_step"] = json!(dt);
         }
@@ -144,7 +145,7 @@ fn the_rigid_contact_step_does_not_depend_on_the_accuracy() {
                     }
                 }
             };
-            let rigid = json!({"law": "rigid"});
+            let rigid = common::contact("rigid");
             let dt = |fine: bool| build(speed, &rigid, edit(fine)).unwrap().solver().dt();
             assert_eq!(dt(false).to_bits(), dt(true).to_bits(), "{speed} m/s, dip {dip}");
         }
@@ -157,7 +158,7 @@ fn the_rigid_contact_step_does_not_depend_on_the_accuracy() {
 /// resolved: shorter than the standard step of the same train without the flat).
 #[test]
 fn a_wheel_flat_keeps_the_fine_step() {
-    let hertz = json!({"law": "hertz", "wheel_radius": 0.43});
+    let hertz = common::contact("hertz");
     let flat = json!([{"kind": "flat", "wheel": 0, "length": 0.04, "radius": 0.43, "at": 40.0}]);
     for speed in [30.0, 60.0] {
         let dt = |fine: bool, with_flat: bool| {
