@@ -231,6 +231,36 @@ names_re() {
 
 # Each GROUP is a name, or NAME@K/N for the K-th of N round-robin shards of its mutants (a
 # deterministic sample; output in target/mutants/NAME@K-N).
+
+# Sets, for group $1 (NAME or NAME@K/N), its name, shard, file globs, test sets (see `groups`)
+# and output directory under $base.
+parse_group() {
+    name="${1%%@*}" shard=""
+    [ "$name" = "$1" ] || shard="${1#*@}"
+    IFS='|' read -r glob packages tests wide_packages wide_tests harness <<<"$(groups "$name")"
+    read -ra globs <<<"$glob" # a group may name several files (no glob expansion here)
+    dir="$base/${1//\//-}"
+}
+
+# The group parse_group set, run into $1 (label $2) over the shard $3 and the mutants the
+# regex $4 names (empty: all) with its group tests, then its survivors against the wider tests
+# into $1-wider; within the budget `left` gives, a failure recorded in `status`.
+group_run() {
+    local out="$1" label="$2" t="$tests" missed
+    # "-": the unit tests only (MUTANTS_TESTS non-empty, so `--lib`, but no target).
+    [ "$t" = - ] && t=" "
+    MUTANTS_SHARD="$3" MUTANTS_RE="$4" MUTANTS_PACKAGES="$packages" MUTANTS_TESTS="$t" \
+        MUTANTS_HARNESS="$harness" run_mutants "$(left)" "$out" "${globs[@]}" || status=$?
+    summary "$out" "$label (group tests)"
+    missed="$out/mutants.out/missed.txt"
+    if [ -s "$missed" ] && [ "$(left)" -ge 1 ]; then
+        # The survivors against the wider tests (the shard is already chosen by name).
+        MUTANTS_SHARD="" MUTANTS_RE="$(names_re "$missed")" MUTANTS_PACKAGES="$wide_packages" \
+            MUTANTS_TESTS="$wide_tests" MUTANTS_HARNESS="" run_mutants "$(left)" "$out-wider" "${globs[@]}" || status=$?
+        summary "$out-wider" "$label survivors (wider tests)"
+    fi
+}
+
 if [ "${1:-}" = groups ]; then
     shift
     budget_min="${1:-240}"
@@ -247,24 +277,8 @@ if [ "${1:-}" = groups ]; then
             echo "mutants.sh: budget spent, ${g} not run"
             continue
         fi
-        name="${g%%@*}" shard=""
-        [ "$name" = "$g" ] || shard="${g#*@}"
-        spec="$(groups "$name")"
-        IFS='|' read -r glob packages tests wide_packages wide_tests harness <<<"$spec"
-        read -ra globs <<<"$glob" # a group may name several files (no glob expansion here)
-        dir="$base/${g//\//-}"
-        # "-": the unit tests only (MUTANTS_TESTS non-empty, so `--lib`, but no target).
-        [ "$tests" = - ] && tests=" "
-        MUTANTS_SHARD="$shard" MUTANTS_PACKAGES="$packages" MUTANTS_TESTS="$tests" \
-            MUTANTS_HARNESS="$harness" run_mutants "$(left)" "$dir" "${globs[@]}" || status=$?
-        summary "$dir" "$g (group tests)"
-        missed="$dir/mutants.out/missed.txt"
-        if [ -s "$missed" ] && [ "$(left)" -ge 1 ]; then
-            # The survivors against the wider tests (the shard is already chosen by name).
-            MUTANTS_SHARD="" MUTANTS_RE="$(names_re "$missed")" MUTANTS_PACKAGES="$wide_packages" \
-                MUTANTS_TESTS="$wide_tests" MUTANTS_HARNESS="" run_mutants "$(left)" "$dir-wider" "${globs[@]}" || status=$?
-            summary "$dir-wider" "$g survivors (wider tests)"
-        fi
+        parse_group "$g"
+        group_run "$dir" "$g" "$shard" "${MUTANTS_RE:-}"
         total "$dir" "$g"
     done
     exit "$status"
@@ -282,11 +296,7 @@ if [ "${1:-}" = rest ]; then
     left() { echo $(((deadline - $(date +%s)) / 60)); }
     status=0
     for g in "$@"; do
-        name="${g%%@*}" shard=""
-        [ "$name" = "$g" ] || shard="${g#*@}"
-        IFS='|' read -r glob packages tests wide_packages wide_tests harness <<<"$(groups "$name")"
-        read -ra globs <<<"$glob"
-        dir="$base/${g//\//-}"
+        parse_group "$g"
         if [ ! -f "$dir/mutants.out/outcomes.json" ]; then
             echo "mutants.sh: ${g}: no recorded run (run \`groups\` first)" >&2
             status=2
@@ -308,18 +318,7 @@ PY
         n=$(grep -c . "$dir-rest/names.txt" || true)
         echo "mutants.sh: ${g}: $n of $(grep -c . "$dir-rest/all.txt") mutants not reached by its run"
         if [ "$n" -gt 0 ] && [ "$(left)" -ge 1 ]; then
-            [ "$tests" = - ] && tests=" "
-            MUTANTS_SHARD="" MUTANTS_RE="$(names_re "$dir-rest/names.txt")" MUTANTS_PACKAGES="$packages" \
-                MUTANTS_TESTS="$tests" MUTANTS_HARNESS="$harness" \
-                run_mutants "$(left)" "$dir-rest" "${globs[@]}" || status=$?
-            summary "$dir-rest" "$g rest (group tests)"
-            missed="$dir-rest/mutants.out/missed.txt"
-            if [ -s "$missed" ] && [ "$(left)" -ge 1 ]; then
-                MUTANTS_SHARD="" MUTANTS_RE="$(names_re "$missed")" MUTANTS_PACKAGES="$wide_packages" \
-                    MUTANTS_TESTS="$wide_tests" MUTANTS_HARNESS="" \
-                    run_mutants "$(left)" "$dir-rest-wider" "${globs[@]}" || status=$?
-                summary "$dir-rest-wider" "$g rest survivors (wider tests)"
-            fi
+            group_run "$dir-rest" "$g rest" "" "$(names_re "$dir-rest/names.txt")"
         fi
         total "$dir" "$g"
     done
@@ -336,10 +335,7 @@ if [ "${1:-}" = recheck ]; then
     base="${MUTANTS_OUT:-target}/mutants"
     status=0
     for g in "$@"; do
-        name="${g%%@*}"
-        IFS='|' read -r glob packages tests _ _ harness <<<"$(groups "$name")"
-        read -ra globs <<<"$glob"
-        dir="$base/${g//\//-}"
+        parse_group "$g"
         missed="$dir/mutants.out/missed.txt"
         [ -f "$dir-wider/mutants.out/missed.txt" ] && missed="$dir-wider/mutants.out/missed.txt"
         if [ ! -s "$missed" ]; then
