@@ -10,7 +10,9 @@ use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
 use arrow_array::cast::AsArray;
-use arrow_array::types::{Float32Type, Float64Type, Int32Type, Int64Type, UInt32Type, UInt64Type};
+use arrow_array::types::{
+    Float32Type, Float64Type, Int8Type, Int16Type, Int32Type, Int64Type, UInt8Type, UInt16Type, UInt32Type, UInt64Type,
+};
 use arrow_array::{Array, ArrayRef};
 use arrow_schema::DataType;
 
@@ -44,8 +46,10 @@ pub enum ColumnError {
 /// The values of one column.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Values {
-    /// Any integer or floating-point column, as `f64`.
+    /// A floating-point column.
     Number(Vec<Option<f64>>),
+    /// An integer column (counts, seeds), exactly: an `f64` would round a seed above 2^53.
+    Integer(Vec<Option<i128>>),
     /// A text column.
     Text(Vec<Option<String>>),
     /// A boolean column.
@@ -70,6 +74,7 @@ impl Column {
     pub fn number(&self, i: usize) -> Option<f64> {
         match &self.values {
             Values::Number(v) => v[i],
+            Values::Integer(v) => v[i].map(|n| n as f64),
             Values::Bool(v) => v[i].map(|b| f64::from(u8::from(b))),
             Values::Text(_) => None,
         }
@@ -79,6 +84,7 @@ impl Column {
     pub fn label(&self, i: usize) -> String {
         let s = match &self.values {
             Values::Number(v) => v[i].map(format_number),
+            Values::Integer(v) => v[i].map(|n| n.to_string()),
             Values::Text(v) => v[i].clone(),
             Values::Bool(v) => v[i].map(|b| b.to_string()),
         };
@@ -166,6 +172,7 @@ impl Table {
 fn empty_values(t: &DataType) -> Values {
     match t {
         DataType::Boolean => Values::Bool(Vec::new()),
+        t if t.is_integer() => Values::Integer(Vec::new()),
         t if t.is_numeric() => Values::Number(Vec::new()),
         _ => Values::Text(Vec::new()),
     }
@@ -183,12 +190,23 @@ fn append(values: &mut Values, a: &ArrayRef) {
             let get: Box<dyn Fn(usize) -> f64> = match a.data_type() {
                 DataType::Float64 => Box::new(|i| a.as_primitive::<Float64Type>().value(i)),
                 DataType::Float32 => Box::new(|i| f64::from(a.as_primitive::<Float32Type>().value(i))),
-                DataType::Int64 => Box::new(|i| a.as_primitive::<Int64Type>().value(i) as f64),
-                DataType::Int32 => Box::new(|i| f64::from(a.as_primitive::<Int32Type>().value(i))),
-                DataType::UInt64 => Box::new(|i| a.as_primitive::<UInt64Type>().value(i) as f64),
-                DataType::UInt32 => Box::new(|i| f64::from(a.as_primitive::<UInt32Type>().value(i))),
-                // Other numeric types (8/16-bit, decimals) do not occur in trackdyn's files.
+                // Other numeric types (decimals, 16-bit floats) do not occur in trackdyn's files.
                 _ => Box::new(|_| f64::NAN),
+            };
+            v.extend((0..a.len()).map(|i| valid(i).then(|| get(i))));
+        }
+        Values::Integer(v) => {
+            // Every integer type widens to i128 without loss.
+            let get: Box<dyn Fn(usize) -> i128> = match a.data_type() {
+                DataType::Int8 => Box::new(|i| a.as_primitive::<Int8Type>().value(i).into()),
+                DataType::Int16 => Box::new(|i| a.as_primitive::<Int16Type>().value(i).into()),
+                DataType::Int32 => Box::new(|i| a.as_primitive::<Int32Type>().value(i).into()),
+                DataType::Int64 => Box::new(|i| a.as_primitive::<Int64Type>().value(i).into()),
+                DataType::UInt8 => Box::new(|i| a.as_primitive::<UInt8Type>().value(i).into()),
+                DataType::UInt16 => Box::new(|i| a.as_primitive::<UInt16Type>().value(i).into()),
+                DataType::UInt32 => Box::new(|i| a.as_primitive::<UInt32Type>().value(i).into()),
+                DataType::UInt64 => Box::new(|i| a.as_primitive::<UInt64Type>().value(i).into()),
+                t => unreachable!("{t} is not an integer type"),
             };
             v.extend((0..a.len()).map(|i| valid(i).then(|| get(i))));
         }
@@ -222,6 +240,26 @@ pub fn format_number(x: f64) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use std::sync::Arc;
+
+    /// Integer columns read exactly, whatever their width and sign: a seed of 2^64 - 1 labels
+    /// (and so exports and summarises) as its own digits, not as the f64 1.8446744073709552e19.
+    #[test]
+    fn integer_columns_read_every_digit() {
+        let seeds: ArrayRef = Arc::new(arrow_array::UInt64Array::from(vec![Some(u64::MAX), None, Some(7)]));
+        let counts: ArrayRef = Arc::new(arrow_array::Int64Array::from(vec![i64::MIN, 3, (1 << 53) + 1]));
+        let read = |a: &ArrayRef| {
+            let mut v = empty_values(a.data_type());
+            append(&mut v, a);
+            Column { name: "c".into(), unit: "-".into(), role: "parameter".into(), values: v }
+        };
+        let (s, c) = (read(&seeds), read(&counts));
+        let labels = |c: &Column| (0..3).map(|i| c.label(i)).collect::<Vec<_>>();
+        assert_eq!(labels(&s), ["18446744073709551615", "null", "7"]);
+        assert_eq!(labels(&c), ["-9223372036854775808", "3", "9007199254740993"]);
+        assert!(s.is_numeric() && c.is_numeric());
+        assert_eq!((s.number(0), s.number(1), c.number(1)), (Some(u64::MAX as f64), None, Some(3.0)));
+    }
 
     #[test]
     fn format_number_is_short_and_exact_enough() {

@@ -167,9 +167,15 @@ fn as_map<S: Serializer>(cols: &[(String, Extremes)], s: S) -> Result<S::Ok, S::
 fn cell(c: &Column, i: usize) -> Value {
     match &c.values {
         Values::Number(v) => v[i].and_then(serde_json::Number::from_f64).map_or(Value::Null, Value::Number),
+        Values::Integer(v) => v[i].and_then(integer_json).map_or(Value::Null, Value::Number),
         Values::Text(v) => v[i].clone().map_or(Value::Null, Value::String),
         Values::Bool(v) => v[i].map_or(Value::Null, Value::Bool),
     }
+}
+
+/// An integer as JSON, exactly (serde_json holds i64 and u64; the reader's i128 came from one).
+fn integer_json(n: i128) -> Option<serde_json::Number> {
+    i64::try_from(n).map(Into::into).or_else(|_| u64::try_from(n).map(Into::into)).ok()
 }
 
 fn where_of(params: &[&Column], i: usize) -> Map<String, Value> {

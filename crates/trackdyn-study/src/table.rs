@@ -17,7 +17,7 @@ use std::sync::Arc;
 
 use arrow_array::cast::AsArray;
 use arrow_array::types::{Float64Type, Int64Type};
-use arrow_array::{Array, ArrayRef, BooleanArray, Float64Array, Int64Array, RecordBatch, StringArray};
+use arrow_array::{Array, ArrayRef, BooleanArray, Float64Array, Int64Array, RecordBatch, StringArray, UInt64Array};
 use arrow_schema::{DataType, Field, Schema};
 use serde_json::Value as Json;
 use trackdyn_solver::{Results, Value};
@@ -391,10 +391,17 @@ fn param_array(study: &Study, k: usize, runs: &[usize]) -> (Field, ArrayRef) {
     let vals: Vec<&Json> = runs.iter().map(|&i| &study.runs[i].values[k]).collect();
     let unit = p.unit.as_deref();
     let f = |dt| field(&p.path, dt, true, "parameter", unit);
-    if vals.iter().all(|v| v.is_i64() || v.is_u64() || v.is_null()) && vals.iter().any(|v| !v.is_null()) {
+    // Integers go to Int64, or to UInt64 where one does not fit it (a seed of 2^63 or more);
+    // a column that needs both (a negative value beside such a seed) is written as text below,
+    // which keeps every digit where Float64 would round them.
+    let integers = vals.iter().all(|v| v.is_i64() || v.is_u64() || v.is_null()) && vals.iter().any(|v| !v.is_null());
+    if integers && vals.iter().all(|v| v.is_i64() || v.is_null()) {
         return (f(DataType::Int64), Arc::new(Int64Array::from(vals.iter().map(|v| v.as_i64()).collect::<Vec<_>>())));
     }
-    if vals.iter().all(|v| v.is_number() || v.is_null()) {
+    if integers && vals.iter().all(|v| v.is_u64() || v.is_null()) {
+        return (f(DataType::UInt64), Arc::new(UInt64Array::from(vals.iter().map(|v| v.as_u64()).collect::<Vec<_>>())));
+    }
+    if !integers && vals.iter().all(|v| v.is_number() || v.is_null()) {
         return (
             f(DataType::Float64),
             Arc::new(Float64Array::from(vals.iter().map(|v| v.as_f64()).collect::<Vec<_>>())),
@@ -471,6 +478,35 @@ mod tests {
             vec![Arc::new(StringArray::from(vec![id])), Arc::new(StringArray::from(vec!["ok"])), values];
         let batch = RecordBatch::try_new(schema.clone(), cols).unwrap();
         ParquetTable { schema, batches: vec![batch], metadata: Default::default(), digest: 0 }
+    }
+
+    /// A swept seed keeps every digit in its parameter column: seeds below 2^63 as Int64,
+    /// a sweep that reaches 2^63 or more as UInt64 (Int64 would drop those values as null, and
+    /// Float64 round 2^64 - 1 to 2^64).
+    #[test]
+    fn a_swept_seed_of_2_to_the_63_or_more_keeps_its_value() {
+        let model = serde_json::json!({
+            "track": {"length": 6.0,
+                      "rail": {"bending_stiffness": 1.26e7, "mass_per_length": 60.0},
+                      "pads": {"stiffness": 1.177e8, "spacing": 0.6},
+                      "irregularity": {"kind": "random", "spectrum": "german_low",
+                                       "wavelength_min": 1.0, "wavelength_max": 5.0, "seed": 1}},
+            "train": {"speed": 40.0, "vehicles": [{"type": "moving_force", "load": 1.0e5}]}
+        });
+        let study = |seeds: Json| {
+            let spec = serde_json::json!({"name": "seeds", "model": model.clone(),
+                "sweep": {"parameter": "track.irregularity.seed", "values": seeds}});
+            Study::from_spec(serde_json::from_value(spec).unwrap(), &model).unwrap()
+        };
+        let big = study(serde_json::json!([7, 9_223_372_036_854_775_808_u64, u64::MAX]));
+        let (f, a) = param_array(&big, 0, &[0, 1, 2]);
+        assert_eq!(f.data_type(), &DataType::UInt64);
+        let v = a.as_primitive::<arrow_array::types::UInt64Type>();
+        assert_eq!((v.null_count(), v.values().to_vec()), (0, vec![7, 1 << 63, u64::MAX]));
+        let small = study(serde_json::json!([7, 9_223_372_036_854_775_807_i64]));
+        let (f, a) = param_array(&small, 0, &[0, 1]);
+        assert_eq!(f.data_type(), &DataType::Int64);
+        assert_eq!(a.as_primitive::<Int64Type>().values().to_vec(), vec![7, i64::MAX]);
     }
 
     /// A column's type is fixed by the first table that holds a value in it: a later part where

@@ -67,6 +67,7 @@ pub fn to_csv(t: &Table, delimiter: char) -> String {
             .iter()
             .map(|c| match &c.values {
                 Values::Number(v) => v[i].map(format_number).unwrap_or_default(),
+                Values::Integer(v) => v[i].map(|n| n.to_string()).unwrap_or_default(),
                 Values::Text(v) => v[i].as_deref().map(|s| quote(s, delimiter)).unwrap_or_default(),
                 Values::Bool(v) => v[i].map(|b| b.to_string()).unwrap_or_default(),
             })
