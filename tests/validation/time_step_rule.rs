@@ -136,3 +136,56 @@ fn a_stiffer_zone_shortens_the_automatic_step_and_a_failed_one_does_not() {
     let failed = step(Some(serde_json::json!({"stiffness": 0.0, "damping": 0.0})));
     assert_eq!(failed.to_bits(), uniform.to_bits());
 }
+
+/// The report's model with the matrix's damping and 0.5 mm, 1 m cosine dip (docs/contact.md,
+/// "Accuracy of the automatic step"; a smooth rail without `dip`) under the contact law `law`, at
+/// `speed` [m/s], its step rule's steps per period and per element multiplied by `refine`.
+fn dip_model(law: serde_json::Value, dip: bool, speed: f64, refine: f64) -> trackdyn_solver::Model {
+    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../studies/seed-report/model.json");
+    let mut v: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap();
+    v["track"]["pads"]["damping"] = 1.0e5.into();
+    v["track"]["foundation"]["damping"] = 1.5e5.into();
+    if dip {
+        v["track"]["irregularity"] =
+            serde_json::json!({"kind": "cosine_dip", "depth": 0.0005, "length": 1.0, "centre": 40.775});
+    }
+    v["train"]["contact"] = law;
+    v["train"]["speed"] = speed.into();
+    v["solver"]["steps_per_period"] = (80.0 * refine).into();
+    v["solver"]["steps_per_element"] = (4.0 * refine).into();
+    ModelParams::from_json_value(&v).unwrap().validate().unwrap()
+}
+
+/// A wheel held on the rail (the rigid law) is given the acceleration V²·r″ of the surface, and
+/// a cosine dip's r″ jumps by Δr″ = 2π²·d/L² at its two ends: a step puts that jump somewhere
+/// inside it, so the rule bounds the velocity Δr″·V²·dt misplaced by one step to δv = 1e-3 m/s.
+/// At 150 m/s over the 0.5 mm, 1 m dip that gives dt = δv/(V²·Δr″) = 4.5e-6 s (computed here),
+/// rounded down onto the grid, where the track's modes alone gave 4.9e-5 s and an impact factor
+/// 0.0086 off its value at dt/4 (docs/contact.md). The rule's own criterion, the impact factor
+/// within 0.002 of a run at a quarter of the step (steps per period and per element times 4,
+/// which divides every term by 4), now holds: measured 0.0008 at 150 m/s, the matrix's worst
+/// speed. A contact spring filters the jump, so its step (set by the contact frequency) is that
+/// of a smooth rail, to the bit.
+#[test]
+fn a_rigid_wheel_over_a_cosine_dip_resolves_its_curvature_jump() {
+    let (speed, depth, length, dv): (f64, f64, f64, f64) = (150.0, 0.0005, 1.0, 1e-3);
+    let jump = 2.0 * std::f64::consts::PI.powi(2) * depth / (length * length);
+    let want = dv / (speed * speed * jump);
+    let rigid = serde_json::json!({"law": "rigid"});
+    let auto = dip_model(rigid.clone(), true, speed, 1.0);
+    let dt = auto.solver().dt();
+    assert!(
+        dt <= want * (1.0 + 1e-12) && dt > want * 2f64.powf(-1.0 / 16.0) * (1.0 - 1e-12),
+        "dt {dt:e} for δv/(V²·Δr″) = {want:e}"
+    );
+    let (a, b) = (simulate(&auto).unwrap().results, simulate(&dip_model(rigid, true, speed, 4.0)).unwrap().results);
+    assert!(
+        (a.impact_factor - b.impact_factor).abs() < 0.002,
+        "impact factor {:.5} against {:.5} at dt/4",
+        a.impact_factor,
+        b.impact_factor
+    );
+    let hertz = serde_json::json!({"law": "hertz", "wheel_radius": 0.43});
+    let (rough, smooth) = (dip_model(hertz.clone(), true, speed, 1.0), dip_model(hertz, false, speed, 1.0));
+    assert_eq!(rough.solver().dt().to_bits(), smooth.solver().dt().to_bits(), "a contact spring's step");
+}

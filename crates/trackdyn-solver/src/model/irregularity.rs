@@ -379,6 +379,18 @@ impl Irregularity {
         }
     }
 
+    /// The largest jump of the curvature r″ along the rail \[1/m\]: 2π²·depth/length² at a
+    /// cosine dip's two ends, where r″ steps between 0 and its extreme. A wheel held on the rail
+    /// (the rigid law) is given the acceleration V²·r″, so the jump is one of its imposed
+    /// acceleration, which a step places only to within its length. 0 for a random profile
+    /// (a sum of smooth harmonics) and for a profile file (linear between its points, r″ = 0).
+    pub fn curvature_jump(&self) -> f64 {
+        match &self.kind {
+            Kind::CosineDip { depth, length, .. } => 2.0 * PI * PI * depth / (length * length),
+            Kind::Profile { .. } | Kind::Random(_) => 0.0,
+        }
+    }
+
     /// The field under `track.irregularity` that sets [`Irregularity::shortest_wavelength`]:
     /// the dip's `length`, the profile's `file` (its point spacing), the random profile's
     /// `wavelength_min`.

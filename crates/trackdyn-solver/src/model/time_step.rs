@@ -20,6 +20,20 @@ pub const MAX_STEPS: usize = 20_000_000;
 /// 2e-5 s, no train passage, and below it Newmark's a₀ = 4/dt² grows towards overflow.
 pub const MIN_TIME_STEP: f64 = 1e-12;
 
+/// The velocity error \[m/s\] one automatic step may put into a wheel held on the rail (the
+/// rigid law) where its imposed acceleration V²·r″ jumps (the ends of a cosine dip): the step
+/// meets the jump somewhere inside it, so the impulse is misplaced by up to Δr̈·dt. Measured on
+/// the report's sprung mass over the matrix's 0.5 mm, 1 m dip (docs/contact.md, "Accuracy of
+/// the automatic step"): the impact factor's error grows as Δr̈·dt, from 0.0006 at 1.1e-3 m/s
+/// to 0.0042 at 4.4e-3 m/s (150 m/s, dt = 5e-6 and 2e-5 s), against the 0.002 a result must
+/// reach; 1e-3 m/s keeps it within that at a quarter of the step too.
+const RIGID_VELOCITY_ERROR: f64 = 1e-3;
+
+/// Steps per period the rigid law's [`Frequencies::kink`] is defined with; the rule divides it
+/// by `steps_per_period` like every other term, so that a quarter of the step is exactly a
+/// quarter.
+const KINK_REFERENCE_STEPS: f64 = 80.0;
+
 /// How far above the wheel–rail contact frequency the rail's pinned–pinned mode still sets the
 /// automatic step under the `fine` accuracy [-] ([`Frequencies::pinned`]).
 const PINNED_PINNED_REACH: f64 = 4.0;
@@ -52,13 +66,19 @@ struct Frequencies {
     pinned: f64,
     /// The rate V/λ_min at which the wheels meet the irregularity's shortest wavelength.
     irregularity: f64,
+    /// With the rigid law, the rate V²·Δr″/(80·δv) that makes 80 steps of 1/(80·f) put at most
+    /// [`RIGID_VELOCITY_ERROR`] δv into a wheel at the largest jump Δr″ of the irregularity's
+    /// curvature ([`crate::model::irregularity::Irregularity::curvature_jump`]; 0 for a smooth
+    /// rail or a contact spring). An accuracy term like the pinned–pinned mode: a user's step
+    /// need not resolve it.
+    kink: f64,
     /// The rate V/l at which the shortest wheel flat passes under its wheel.
     flat: f64,
 }
 
 impl Frequencies {
     /// The highest frequency a step must resolve, the user's with at least 4 steps per period:
-    /// every one but the pinned–pinned mode.
+    /// every one but the two accuracy terms, the pinned–pinned mode and the rigid law's kink.
     fn highest(&self) -> f64 {
         [self.track, self.contact, self.irregularity, self.flat].into_iter().fold(0.0f64, f64::max)
     }
@@ -101,6 +121,14 @@ fn frequencies(track: &Track, train: &Train) -> Result<Frequencies, SolverError>
         _ => 0.0,
     };
     let irregularity = track.irregularity().and_then(|i| i.shortest_wavelength()).map_or(0.0, |l| train.speed / l);
+    // Under the rigid law a wheel with a mass follows the rail itself (no contact body).
+    let held = (0..sys.nw).any(|j| sys.wheel_mass(j) > 0.0);
+    let kink = match track.irregularity() {
+        Some(i) if held && sys.contact_law.is_rigid() => {
+            train.speed * train.speed * i.curvature_jump() / (KINK_REFERENCE_STEPS * RIGID_VELOCITY_ERROR)
+        }
+        _ => 0.0,
+    };
     let f_beam = if track.pad_props.is_none() && track.foundation.is_none() {
         simply_supported_frequency(ei, m, track.length)
     } else {
@@ -109,7 +137,7 @@ fn frequencies(track: &Track, train: &Train) -> Result<Frequencies, SolverError>
     let f_zones = zone_loaded_frequency(track, mw);
     let track_modes = [f_res, f_pass, f_beam, f_zones, sleeper_frequency(track)].into_iter().fold(0.0f64, f64::max);
     let flat = train.defects.shortest().map_or(0.0, |(_, l)| train.speed / l);
-    Ok(Frequencies { track: track_modes, contact, pinned, irregularity, flat })
+    Ok(Frequencies { track: track_modes, contact, pinned, irregularity, kink, flat })
 }
 
 /// The loaded track of report eq. 5 under the heaviest unsprung mass `mw` \[kg\], and the
@@ -223,7 +251,8 @@ fn contact_terms(s: &SolverParams, f: &Frequencies) -> (f64, f64) {
 
 /// The automatic step before its rounding onto the grid, and what sets it: the smallest of the
 /// element-crossing bound `dt_elem` and 1/(n·f) over the frequencies, with `steps_per_period`
-/// for the track's modes, the irregularity and the flat, and `n_contact` for the contact and
+/// for the track's modes, the irregularity (its wavelength and, with the rigid law, its kink)
+/// and the flat, and `n_contact` for the contact and
 /// the pinned–pinned frequency `pinned` ([`contact_terms`]). Under [`Accuracy::Fine`] every n
 /// is `steps_per_period`, so the smallest 1/(n·f) is 1/(n·f_max), the rule of one highest
 /// frequency. On a tie the flat is blamed before the irregularity, and both before the speed.
@@ -232,6 +261,7 @@ fn automatic_step(s: &SolverParams, f: &Frequencies, (n_contact, pinned): (f64, 
     let terms = [
         (f.flat, n, Binding::Flat),
         (f.irregularity, n, Binding::Irregularity),
+        (f.kink, n, Binding::Irregularity),
         (f.track, n, Binding::Speed),
         (f.contact, n_contact, Binding::Speed),
         (pinned, n_contact, Binding::Speed),
