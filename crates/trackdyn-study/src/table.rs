@@ -509,6 +509,67 @@ mod tests {
         assert_eq!(a.as_primitive::<Int64Type>().values().to_vec(), vec![7, i64::MAX]);
     }
 
+    /// A table of the run columns `run_id`, `status` and `error` (the column given), one row
+    /// per (id, status, error) of `rows`.
+    fn run_rows(rows: &[(u64, &str, Option<&str>)], error: ArrayRef) -> ParquetTable {
+        let schema = Arc::new(Schema::new(vec![
+            field("run_id", DataType::Utf8, false, "run", None),
+            field("status", DataType::Utf8, false, "run", None),
+            field("error", error.data_type().clone(), true, "run", None),
+        ]));
+        let ids: Vec<String> = rows.iter().map(|r| RunId(r.0).to_string()).collect();
+        let cols: Vec<ArrayRef> = vec![
+            Arc::new(StringArray::from(ids)),
+            Arc::new(StringArray::from(rows.iter().map(|r| r.1).collect::<Vec<_>>())),
+            error,
+        ];
+        let batch = RecordBatch::try_new(schema.clone(), cols).unwrap();
+        ParquetTable { schema, batches: vec![batch], metadata: Default::default(), digest: 0 }
+    }
+
+    /// A failed run's message is read back, and an ok run (a null message) has none.
+    #[test]
+    fn the_error_column_reads_as_each_run_wrote_it() {
+        let rows = [(1, "failed", Some("boom")), (2, "ok", None)];
+        let errors: ArrayRef = Arc::new(StringArray::from(rows.iter().map(|r| r.2).collect::<Vec<_>>()));
+        let mut s = Store::new();
+        assert_eq!(s.read_table(Path::new("part.parquet"), &run_rows(&rows, errors)).unwrap(), 2);
+        assert_eq!(s.records[&RunId(1)].error.as_deref(), Some("boom"));
+        assert_eq!(s.records[&RunId(2)].error, None);
+        assert_eq!(s.records[&RunId(1)].status, Status::Failed);
+    }
+
+    /// A run column of another type than trackdyn writes (an `error` of integers) is an error
+    /// naming the column and both types, not a panic in the reader.
+    #[test]
+    fn a_run_column_of_another_type_is_refused() {
+        let errors: ArrayRef = Arc::new(Int64Array::from(vec![Some(3)]));
+        let e = Store::new().read_table(Path::new("part.parquet"), &run_rows(&[(1, "failed", None)], errors));
+        let e = e.unwrap_err().to_string();
+        assert!(e.contains("column error: expected Utf8, got Int64"), "{e}");
+    }
+
+    /// A swept integer that some runs leave unset (a random profile's optional `components`)
+    /// stays an Int64 column with nulls in those rows.
+    #[test]
+    fn an_integer_parameter_with_unset_runs_stays_integer() {
+        let model = serde_json::json!({
+            "track": {"length": 6.0,
+                      "rail": {"bending_stiffness": 1.26e7, "mass_per_length": 60.0},
+                      "pads": {"stiffness": 1.177e8, "spacing": 0.6},
+                      "irregularity": {"kind": "random", "spectrum": "german_low",
+                                       "wavelength_min": 1.0, "wavelength_max": 5.0, "seed": 1}},
+            "train": {"speed": 40.0, "vehicles": [{"type": "moving_force", "load": 1.0e5}]}
+        });
+        let spec = serde_json::json!({"name": "components", "model": model.clone(),
+            "sweep": {"parameter": "track.irregularity.components", "values": [null, 64]}});
+        let study = Study::from_spec(serde_json::from_value(spec).unwrap(), &model).unwrap();
+        let (f, a) = param_array(&study, 0, &[0, 1]);
+        assert_eq!(f.data_type(), &DataType::Int64);
+        let v = a.as_primitive::<Int64Type>();
+        assert_eq!((v.is_null(0), v.value(1)), (true, 64));
+    }
+
     /// A column's type is fixed by the first table that holds a value in it: a later part where
     /// the same column is all null, written with another type (a part whose runs all lacked
     /// it), does not retype it; a column seen only as nulls takes the type of the next part.
