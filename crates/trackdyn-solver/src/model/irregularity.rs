@@ -549,6 +549,65 @@ mod tests {
         assert_eq!(e.matches("wavelength_min").count(), 1, "{e}");
     }
 
+    /// A random profile of German-low harmonics between 1 and 5 m, `components` of them.
+    fn random(wavelength_min: f64, components: u32) -> IrregularityParams {
+        IrregularityParams::Random {
+            spectrum: Spectrum::GermanLow,
+            wavelength_min,
+            wavelength_max: 5.0,
+            seed: 1,
+            components: Some(components),
+            ramp_length: None,
+        }
+    }
+
+    /// The work bound is on the product: 100,000 harmonics (the most allowed) on the 32,000
+    /// grid nodes of a 1 km track at λ_min = 0.5 m (16 per λ_min; at most 4e6 allowed) is
+    /// 3.2e9 harmonic evaluations, over the 2e9 allowed, and refused on `components`.
+    #[test]
+    fn components_times_grid_nodes_beyond_the_work_bound_is_refused() {
+        let mut ck = Checker::default();
+        assert!(Irregularity::validate(&random(0.5, MAX_COMPONENTS), 1000.0, "track.irregularity", &mut ck).is_none());
+        let e = ck.finish().unwrap_err().to_string();
+        assert!(e.contains("track.irregularity.components: times the 32000 grid nodes"), "{e}");
+        assert!(e.contains("gives 3200000000 harmonic evaluations (at most 2000000000)"), "{e}");
+    }
+
+    /// At the track's far end, x = track.length (the grid's last node: 128 cells of exactly
+    /// 0.0625 m on an 8 m track at λ_min = 1 m), the profile is the end ramp's zero, as its
+    /// definition gives (to round-off: the profile's amplitude is about 1e-4 m), and the
+    /// interpolation reads no node past the grid.
+    #[test]
+    fn a_random_profile_is_zero_at_the_far_end_of_the_track() {
+        let mut ck = Checker::default();
+        let irr = Irregularity::validate(&random(1.0, 50), 8.0, "track.irregularity", &mut ck).unwrap();
+        ck.finish().unwrap();
+        for s in [irr.at(8.0), irr.at_exact(8.0)] {
+            assert!(s.r.abs() < 1e-20 && s.r1.abs() < 1e-18 && s.r2.abs() < 1e-16, "{s:?} at the end");
+        }
+        assert!(irr.at(7.9).r.abs() > 1e-12, "the profile is not zero before the end");
+    }
+
+    /// A cosine dip's curvature jumps at its start by what `curvature_jump` says: r″ just
+    /// inside the dip, from `at` (the dip's own formula), less r″ just before it (0); and
+    /// between two dips of the same depth the one half as long jumps four times as far. A
+    /// random profile has no jump.
+    #[test]
+    fn a_cosine_dip_s_curvature_jump_is_that_of_its_profile() {
+        let dip = |depth: f64, length: f64| {
+            let p = IrregularityParams::CosineDip { depth, length, centre: 10.0 };
+            let mut ck = Checker::default();
+            Irregularity::validate(&p, 20.0, "track.irregularity", &mut ck).unwrap()
+        };
+        let (long, short) = (dip(0.0005, 2.0), dip(0.0005, 1.0));
+        let across = long.at(9.0 + 1e-9).r2 - long.at(9.0 - 1e-9).r2;
+        assert!((long.curvature_jump() / across - 1.0).abs() < 1e-6, "{} against {across}", long.curvature_jump());
+        assert!((short.curvature_jump() / long.curvature_jump() - 4.0).abs() < 1e-12);
+        let mut ck = Checker::default();
+        let rough = Irregularity::validate(&random(1.0, 50), 8.0, "track.irregularity", &mut ck).unwrap();
+        assert_eq!(rough.curvature_jump(), 0.0);
+    }
+
     #[test]
     fn every_spectrum_name_parses_to_its_own_spectrum() {
         let parsed: Vec<Spectrum> =
