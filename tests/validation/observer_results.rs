@@ -4,7 +4,8 @@
 //! Butterworth filter written here from its analog prototype), the solver's filter against its
 //! exact frequency response, a car's body accelerations against its body-acceleration
 //! histories, the rms of the irregularity under the wheel against the dip at the wheel's
-//! recorded positions, and the track results (pad force, slab deflection, foundation load) of states set
+//! recorded positions, the window and whole-passage deflections under the wheel against a soft
+//! zone ahead of the window, and the track results (pad force, slab deflection, foundation load) of states set
 //! by hand against the spring-dashpot formulas.
 
 use crate::common;
@@ -310,4 +311,34 @@ fn observer_track_results_match_a_state_set_by_hand() {
         "foundation load {:e} N/m vs {found_ref:e} N/m",
         r.foundation_load_max_n_m
     );
+}
+
+/// The deflection under the wheel has two maxima, one while the wheel is in the evaluation
+/// window and one over the whole passage. A zone of failed pads (stiffness 0) ahead of the
+/// window, on a 24 m track crossed by a sprung mass at 30 m/s, bends the rail under the wheel
+/// far more there than anywhere in the window: the whole-passage maximum takes it (more than
+/// 1.5 times the uniform track's), the window's stays that of the uniform track (within 2 %:
+/// the zone ends a few metres before the window, where the wheel's own transient from it has
+/// died out under the pads' damping).
+#[test]
+fn a_soft_zone_outside_the_window_raises_only_the_whole_passage_deflection() {
+    let run = |zones: serde_json::Value| {
+        let mut track = short_track(24.0);
+        track["zones"] = zones;
+        let m = model(json!({
+            "track": track,
+            "train": {"speed": 30.0, "gravity": G, "vehicles": [{"type": "sprung_mass", "load": 0.0,
+                      "sprung_mass": MS, "stiffness": 1.0e6, "damping": 2.0e4, "wheel_mass": MW}]}
+        }));
+        let (a, _) = m.output().window();
+        (a, trackdyn_solver::simulate(&m).unwrap().results.wheel_maxima)
+    };
+    let (a, uniform) = run(json!([]));
+    let (zone_from, zone_to) = (1.2, 2.7);
+    assert!(zone_to + 3.0 < a, "the zone {zone_from}..{zone_to} m lies well before the window, from {a} m");
+    let (_, failed) = run(json!([{"from": zone_from, "to": zone_to, "pads": {"stiffness": 0.0, "damping": 0.0}}]));
+    let (w, whole) = (failed.rail_deflection_under_wheel_max_m, failed.rail_deflection_under_wheel_max_whole_m);
+    assert!(whole > 1.5 * uniform.rail_deflection_under_wheel_max_whole_m, "whole passage {whole} m");
+    assert!(rel(w, uniform.rail_deflection_under_wheel_max_m) < 0.02, "window {w} m");
+    assert!(whole > 1.5 * w, "whole {whole} m against window {w} m");
 }
