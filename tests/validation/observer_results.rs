@@ -342,3 +342,22 @@ fn a_soft_zone_outside_the_window_raises_only_the_whole_passage_deflection() {
     assert!(rel(w, uniform.rail_deflection_under_wheel_max_m) < 0.02, "window {w} m");
     assert!(whole > 1.5 * w, "whole {whole} m against window {w} m");
 }
+
+/// The static deflection at the probe R_s (the impact factor's denominator) is the largest of
+/// the static influence line over the train's passage. A train that starts 4 m before a 12 m
+/// track passes the same probe (its midpoint) as one that starts at the track's start, so R_s
+/// is the same (within 1e-4: each samples the influence line every h/32 from its own start,
+/// and the two sample sets differ where the line peaks).
+#[test]
+fn the_static_probe_deflection_does_not_depend_on_where_the_train_starts() {
+    let rs = |start: f64| {
+        let m = model(json!({
+            "track": short_track(12.0),
+            "train": {"speed": 30.0, "start_position": start, "vehicles": [{"type": "moving_force", "load": 1.0e5}]}
+        }));
+        trackdyn_solver::simulate(&m).unwrap().results.rail_deflection_static_m
+    };
+    let (from_start, before) = (rs(0.0), rs(-4.0));
+    assert!(from_start > 0.0);
+    assert!(rel(before, from_start) < 1e-4, "R_s {before} m from -4 m against {from_start} m from 0");
+}

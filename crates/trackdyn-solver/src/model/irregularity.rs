@@ -573,6 +573,36 @@ mod tests {
         assert!(e.contains("gives 3200000000 harmonic evaluations (at most 2000000000)"), "{e}");
     }
 
+    /// The grid bound is on 16 nodes per λ_min over the track: λ_min = 1 mm on a 1 km track
+    /// needs 16 million nodes, over the 4 million allowed, and is refused on `wavelength_min`.
+    #[test]
+    fn a_grid_beyond_its_node_bound_is_refused() {
+        let mut ck = Checker::default();
+        assert!(Irregularity::validate(&random(0.001, 10), 1000.0, "track.irregularity", &mut ck).is_none());
+        let e = ck.finish().unwrap_err().to_string();
+        assert!(e.contains("track.irregularity.wavelength_min: is too short for track.length (1000 m)"), "{e}");
+        assert!(e.contains("the grid would need 16000000 nodes (at most 4000000)"), "{e}");
+    }
+
+    /// The grid's harmonics are advanced node to node by rotations, restarted from `sin_cos`
+    /// every 64 nodes: at the nodes of the far end of a 2 km grid (128,000 cells) the profile
+    /// agrees with the harmonic sum evaluated directly to 1e-12 of its largest value (measured
+    /// 3.8e-13, most of it the direct sum's own round-off in arguments of some 1e4 rad). Without
+    /// the restarts the rotations' round-off accumulates over the nodes: 3.0e-12.
+    #[test]
+    fn the_grid_keeps_its_round_off_small_to_the_far_end() {
+        let mut ck = Checker::default();
+        let irr = Irregularity::validate(&random(0.25, 200), 2000.0, "track.irregularity", &mut ck).unwrap();
+        let Kind::Random(p) = &irr.kind else { unreachable!() };
+        let (n, h) = (p.nodes.len(), p.h);
+        let (mut r_max, mut r_err) = (0.0f64, 0.0f64);
+        for i in (n - 2000..n - 1).step_by(7) {
+            let (g, e) = (p.nodes[i], p.exact(i as f64 * h));
+            (r_max, r_err) = (r_max.max(e.r.abs()), r_err.max((g.r - e.r).abs()));
+        }
+        assert!(r_err < 1e-12 * r_max, "{r_err:e} m off, of {r_max:e} m");
+    }
+
     /// At the track's far end, x = track.length (the grid's last node: 128 cells of exactly
     /// 0.0625 m on an 8 m track at λ_min = 1 m), the profile is the end ramp's zero, as its
     /// definition gives (to round-off: the profile's amplitude is about 1e-4 m), and the
