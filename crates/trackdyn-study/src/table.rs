@@ -589,6 +589,22 @@ mod tests {
         assert_eq!(t.registry.get(i).kind, Kind::U64);
     }
 
+    /// A part file gives back each run's wall time as written: a resume or a merge rewrites
+    /// the table from the parts, so a wall time lost on reading would be lost for good.
+    #[test]
+    fn a_part_gives_back_each_run_s_wall_time() {
+        let dir = tempfile::tempdir().unwrap();
+        let mut s = Store::new();
+        let (mut a, mut b) = (record(1, Status::Ok, None), record(2, Status::Failed, Some("boom")));
+        (a.wall_time_s, b.wall_time_s) = (2.5, 0.125);
+        let bytes = encode_part(dir.path(), &s, &[&a, &b], &[]).unwrap();
+        let path = dir.path().join("part.parquet");
+        std::fs::write(&path, bytes).unwrap();
+        let table = crate::parquet_file::read(&path).unwrap();
+        assert_eq!(s.read_table(&path, &table).unwrap(), 2);
+        assert_eq!((s.records[&RunId(1)].wall_time_s, s.records[&RunId(2)].wall_time_s), (2.5, 0.125));
+    }
+
     /// A run's record can arrive twice (parts merged, a failed run retried): an ok record is
     /// never replaced by a failed one; a failed record is replaced by an ok one, and by a
     /// newer failure (its message is the latest).
