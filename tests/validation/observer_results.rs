@@ -5,7 +5,8 @@
 //! exact frequency response, a car's body accelerations against its body-acceleration
 //! histories, the rms of the irregularity under the wheel against the dip at the wheel's
 //! recorded positions, the window and whole-passage deflections under the wheel against a soft
-//! zone ahead of the window, and the track results (pad force, slab deflection, foundation load) of states set
+//! zone ahead of the window, a rigid wheel's loss-of-contact results against the sign of its
+//! recorded force, and the track results (pad force, slab deflection, foundation load) of states set
 //! by hand against the spring-dashpot formulas.
 
 use crate::common;
@@ -360,4 +361,40 @@ fn the_static_probe_deflection_does_not_depend_on_where_the_train_starts() {
     let (from_start, before) = (rs(0.0), rs(-4.0));
     assert!(from_start > 0.0);
     assert!(rel(before, from_start) < 1e-4, "R_s {before} m from -4 m against {from_start} m from 0");
+}
+
+/// A wheel held on the rail by the rigid law has lost contact wherever the rail must pull it
+/// down (a negative contact force): a 2 mm, 1.2 m cosine dip crossed at 80 m/s asks the wheel
+/// for V²·2π²d/L² ≈ 175 m/s² at the dip's ends, far more than the sprung mass's share of the
+/// static load holds. The run's loss-of-contact results equal what its contact-force history
+/// gives over the window: the steps with a negative force (times dt) and the number of times
+/// the force turns negative there. The same samples, so exact.
+#[test]
+fn a_rigid_wheel_that_the_rail_must_pull_has_lost_contact() {
+    let mut track = short_track(12.0);
+    track["irregularity"] = json!({"kind": "cosine_dip", "depth": 2.0e-3, "length": 1.2, "centre": 6.0});
+    let m = model(json!({
+        "track": track,
+        "train": {"speed": 80.0, "gravity": G, "contact": {"law": "rigid"},
+                  "vehicles": [{"type": "sprung_mass", "load": 0.0, "sprung_mass": MS,
+                                "stiffness": 1.0e6, "damping": 2.0e4, "wheel_mass": MW}]}
+    }));
+    let out = trackdyn_solver::simulate_with_history(&m).unwrap();
+    let h = out.history.unwrap();
+    let (front, force) = (column(&h, "front_position_m"), column(&h, "wheel_0.contact_force_n"));
+    let (a, b) = m.output().window();
+    let (mut steps, mut losses, mut before) = (0u64, 0u64, false);
+    for (&x, &f) in front.iter().zip(force) {
+        let lost = f < 0.0;
+        if lost && x >= a && x <= b {
+            steps += 1;
+            losses += u64::from(!before);
+        }
+        before = lost;
+    }
+    assert!(steps > 0 && losses > 0, "the dip lifts the wheel: {steps} steps, {losses} losses");
+    let w = &out.results.wheels[0];
+    assert_eq!(w.contact_losses, losses);
+    assert_eq!(w.contact_loss_duration_s, steps as f64 * m.solver().dt());
+    assert!(out.results.loss_of_contact);
 }
