@@ -28,6 +28,9 @@
 #   MUTANTS_SHARD=k/n test only the k-th of n round-robin shards of the mutants (a deterministic
 #                     sample: the mutants are listed in source order, --no-shuffle)
 #   MUTANTS_RE        a regex: test only the mutants whose name matches (cargo mutants -F)
+#   MUTANTS_LIST      a file of mutant names, one per line as `cargo mutants --list` prints
+#                     them: test only those (instead of MUTANTS_RE), e.g. what an earlier
+#                     run over an older source did not test
 #   MUTANTS_OUT       where mutants.out/ goes (default target)
 # Results: $MUTANTS_OUT/mutants.out/ (outcomes.json, caught.txt, missed.txt, timeout.txt,
 # unviable.txt) and a summary line printed at the end.
@@ -228,6 +231,13 @@ groups() {
 names_re() {
     sed -e 's/[][\\.^$*+?(){}|]/\\&/g' -e 's/^/^/' -e 's/$/$/' "$1" | paste -sd '|'
 }
+
+if [ -n "${MUTANTS_LIST:-}" ]; then
+    [ -s "$MUTANTS_LIST" ] || { echo "mutants.sh: MUTANTS_LIST $MUTANTS_LIST is empty or missing" >&2; exit 2; }
+    MUTANTS_RE="$(names_re "$MUTANTS_LIST")"
+    export MUTANTS_RE
+    unset MUTANTS_LIST
+fi
 
 # Each GROUP is a name, or NAME@K/N for the K-th of N round-robin shards of its mutants (a
 # deterministic sample; output in target/mutants/NAME@K-N).
