@@ -226,6 +226,9 @@ enum Binding {
     Speed,
     /// The irregularity's shortest wavelength.
     Irregularity,
+    /// The jump of a cosine dip's curvature under the rigid law ([`Frequencies::kink`]): blamed
+    /// on the dip's length, with a hint.
+    Kink,
     /// The shortest wheel flat.
     Flat,
 }
@@ -261,7 +264,7 @@ fn automatic_step(s: &SolverParams, f: &Frequencies, (n_contact, pinned): (f64, 
     let terms = [
         (f.flat, n, Binding::Flat),
         (f.irregularity, n, Binding::Irregularity),
-        (f.kink, n, Binding::Irregularity),
+        (f.kink, n, Binding::Kink),
         (f.track, n, Binding::Speed),
         (f.contact, n_contact, Binding::Speed),
         (pinned, n_contact, Binding::Speed),
@@ -294,7 +297,7 @@ fn blame(track: &Track, train: &Train, binding: Binding) -> (String, f64) {
                 return (format!("train.wheel_defects[{i}].length"), l);
             }
         }
-        Binding::Irregularity => {
+        Binding::Irregularity | Binding::Kink => {
             if let Some(irr) = track.irregularity()
                 && let Some(l) = irr.shortest_wavelength()
             {
@@ -325,10 +328,16 @@ pub(crate) fn time_stepping(s: &SolverParams, track: &Track, train: &Train) -> R
         None => (grid_time_step(dt_auto).map_or(dt_auto, |g| g.0), blamed.0.as_str(), blamed.1),
         Some(dt) => (check_time_step(dt, v, h, f_max)?, "solver.time_step", dt),
     };
+    let hint = if s.time_step.is_none() && binding == Binding::Kink {
+        " (the rigid law holds the wheel to the dip, whose curvature jumps at its ends; a contact \
+         spring, train.contact, smooths the jump, or set solver.time_step)"
+    } else {
+        ""
+    };
     if dt.is_nan() || dt < MIN_TIME_STEP {
         return Err(SolverError::invalid(
             path,
-            format!("gives a time step of {dt:.3e} s, shorter than the {MIN_TIME_STEP:e} s allowed"),
+            format!("gives a time step of {dt:.3e} s, shorter than the {MIN_TIME_STEP:e} s allowed{hint}"),
             compact(value),
         ));
     }
@@ -339,7 +348,7 @@ pub(crate) fn time_stepping(s: &SolverParams, track: &Track, train: &Train) -> R
         return Err(SolverError::invalid(
             path,
             format!(
-                "gives {steps:.3e} steps of {dt:.3e} s for {t_end:.3e} s of travel, more than the {MAX_STEPS} allowed"
+                "gives {steps:.3e} steps of {dt:.3e} s for {t_end:.3e} s of travel, more than the {MAX_STEPS} allowed{hint}"
             ),
             compact(value),
         ));
