@@ -464,8 +464,10 @@ fn rows_are_bit_identical_whatever_the_lane_grouping() {
 
 /// Continuous batching in the runner: runs that enter a pool mid-way, in the slots of runs
 /// that failed together, give the rows they give alone. A 6 m track under the sprung mass
-/// at 120 m/s over a 5 cm cosine dip, 5 cm long, fails at step 4806 of its 11 292 (measured
-/// with `trackdyn simulate`: the contact force passes 1000 times the static load), and a
+/// at 120 m/s over a 5 cm cosine dip, 5 cm long, at a step of 2^(−281/16) s set in the model
+/// (the automatic rule, resolving the dip's curvature jump under the rigid law, would refuse
+/// the run for its step count), fails at step 4806 of its 11 292 (measured with `trackdyn
+/// simulate`: the contact force passes 1000 times the static load), and a
 /// 0.1 mm dip runs to the end; the probe at three places does not touch the dynamics, so the
 /// three deep-dip runs fail at the same step and, with the three shallow ones, share one
 /// operator. Pools of one, two, three, four and eight slots on one and two threads, and
@@ -477,6 +479,7 @@ fn rows_are_bit_identical_when_runs_enter_mid_group_and_lanes_fail_together() {
     let mut model = short_model();
     model["train"]["speed"] = json!(120.0);
     model["train"]["start_position"] = json!(-1.0);
+    model["solver"]["time_step"] = json!(2f64.powf(-281.0 / 16.0));
     model["track"]["irregularity"] = json!({"kind": "cosine_dip", "depth": 0.05, "length": 0.05, "centre": 2.0});
     let sweep = json!({"grid": [
         {"parameter": "track.irregularity.depth", "values": [0.05, 1e-4]},
