@@ -345,10 +345,11 @@ fn a_soft_zone_outside_the_window_raises_only_the_whole_passage_deflection() {
 }
 
 /// The static deflection at the probe R_s (the impact factor's denominator) is the largest of
-/// the static influence line over the train's passage. A train that starts 4 m before a 12 m
-/// track passes the same probe (its midpoint) as one that starts at the track's start, so R_s
-/// is the same (within 1e-4: each samples the influence line every h/32 from its own start,
-/// and the two sample sets differ where the line peaks).
+/// the static influence line over the train's passage. A train that starts 4 m or 11.5 m
+/// before a 12 m track passes the same probe (its midpoint) as one that starts at the track's
+/// start, so R_s is the same (within 1e-4: each samples the influence line every h/32 from its
+/// own start, and the sample sets differ where the line peaks). The longer lead-in checks that
+/// the samples span the passage from the start, not a stretch of it.
 #[test]
 fn the_static_probe_deflection_does_not_depend_on_where_the_train_starts() {
     let rs = |start: f64| {
@@ -358,9 +359,12 @@ fn the_static_probe_deflection_does_not_depend_on_where_the_train_starts() {
         }));
         trackdyn_solver::simulate(&m).unwrap().results.rail_deflection_static_m
     };
-    let (from_start, before) = (rs(0.0), rs(-4.0));
+    let from_start = rs(0.0);
     assert!(from_start > 0.0);
-    assert!(rel(before, from_start) < 1e-4, "R_s {before} m from -4 m against {from_start} m from 0");
+    for start in [-4.0, -11.5] {
+        let before = rs(start);
+        assert!(rel(before, from_start) < 1e-4, "R_s {before} m from {start} m against {from_start} m from 0");
+    }
 }
 
 /// A wheel held on the rail by the rigid law has lost contact wherever the rail must pull it
@@ -397,4 +401,28 @@ fn a_rigid_wheel_that_the_rail_must_pull_has_lost_contact() {
     assert_eq!(w.contact_losses, losses);
     assert_eq!(w.contact_loss_duration_s, steps as f64 * m.solver().dt());
     assert!(out.results.loss_of_contact);
+}
+
+/// The impact factor is the increase of the largest rail deflection at the probe over R_s, its
+/// static value: (max w − R_s)/R_s with max w read off the recorded history of the probe's
+/// deflection (the same samples, 1e-12; the quotient to 1e-9). The sprung mass at 40 m/s on
+/// the 12 m track deflects the probe more than R_s. The rail is smooth, so the rms of the
+/// irregularity under the wheel is 0 (not undefined for want of samples).
+#[test]
+fn the_impact_factor_is_the_probe_deflection_s_increase_over_its_static_value() {
+    let m = model(json!({
+        "track": short_track(12.0),
+        "train": {"speed": 40.0, "gravity": G, "vehicles": [{"type": "sprung_mass", "load": 0.0,
+                  "sprung_mass": MS, "stiffness": 1.0e6, "damping": 2.0e4, "wheel_mass": MW}]}
+    }));
+    let out = trackdyn_solver::simulate_with_history(&m).unwrap();
+    let h = out.history.unwrap();
+    let w_max = largest(column(&h, "rail_deflection_m").iter().copied());
+    let r = &out.results;
+    let rs = r.rail_deflection_static_m;
+    assert!(w_max > 1.0001 * rs && rs > 0.0, "max {w_max} m against R_s {rs} m");
+    assert!(rel(r.rail_deflection_max_m, w_max) < 1e-12, "{} m vs {w_max} m", r.rail_deflection_max_m);
+    let want = (w_max - rs) / rs;
+    assert!(rel(r.impact_factor, want) < 1e-9, "impact factor {} vs {want}", r.impact_factor);
+    assert_eq!(r.irregularity_rms_m, 0.0);
 }
