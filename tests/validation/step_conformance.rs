@@ -83,6 +83,14 @@ fn cell(surface: &str, law: &str, rho: f64, vehicle: &str) -> Model {
         // A 60 mm flat on the leading wheel (R = 0.43 m, 0.52 mm deep), meeting the rail 0.3 m
         // into the mesh: one impact in the run.
         v["train"]["wheel_defects"] = json!([{"kind": "flat", "wheel": 0, "length": 0.06, "radius": 0.43, "at": 0.3}]);
+        if law == "rigid" {
+            // The step of the flat's passage, 1/(80·V/l) = 1.875e-5 s rounded down onto the
+            // grid: 2^(−252/16) s. The automatic rule would also resolve the jump of the flat's
+            // curvature, which the rigid law imposes on the wheel, with a step of about 2e-7 s:
+            // the paths' round-off then grows with a₀ = 4/dt² past the tolerance below, which
+            // holds for steps above about 1.2e-5 s; path agreement needs no accurate step.
+            v["solver"]["time_step"] = json!(2f64.powf(-252.0 / 16.0));
+        }
     }
     v["train"]["speed"] = json!(40.0);
     v["train"]["contact"] = common::contact(law);

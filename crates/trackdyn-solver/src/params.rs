@@ -632,10 +632,10 @@ pub struct SolverParams {
     /// frequency V/L_spr, the first frequency of a beam on neither pads nor a foundation, on
     /// ballasted track a sleeper's between its pad and its ballast), the wheel–rail contact
     /// frequency (with a contact spring), V/λ_min of the irregularity, V/l of the shortest
-    /// wheel flat, and with the rigid law over a cosine dip the jump of its curvature (80 steps
-    /// per V²·Δr″/(80 · 1e-3 m/s)). n is `steps_per_period` for the track's modes, and for the
-    /// others as `accuracy` says. The step is then rounded down onto the grid 2^(−k/16) s, so that
-    /// neighbouring speeds share a step.
+    /// wheel flat, and with the rigid law over a cosine dip or a wheel flat the jump of its
+    /// curvature (80 steps per V²·Δr″/(80 · 1e-3 m/s)). n is `steps_per_period` for the
+    /// track's modes, and for the others as `accuracy` says. The step is then rounded down onto
+    /// the grid 2^(−k/16) s, so that neighbouring speeds share a step.
     #[serde(default)]
     pub time_step: Option<f64>,
     /// How finely the automatic step resolves a contact spring: `"standard"` (the default: 64

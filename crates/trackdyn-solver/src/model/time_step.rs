@@ -72,13 +72,17 @@ struct Frequencies {
     /// rail or a contact spring). An accuracy term like the pinned–pinned mode: a user's step
     /// need not resolve it.
     kink: f64,
+    /// The same rate at the largest curvature jump of a wheel flat's profile
+    /// ([`crate::model::wheel_defect::WheelDefects::curvature_jump`]), which its wheel meets
+    /// like a cosine dip of the flat's depth and length.
+    flat_kink: f64,
     /// The rate V/l at which the shortest wheel flat passes under its wheel.
     flat: f64,
 }
 
 impl Frequencies {
     /// The highest frequency a step must resolve, the user's with at least 4 steps per period:
-    /// every one but the two accuracy terms, the pinned–pinned mode and the rigid law's kink.
+    /// every one but the two accuracy terms, the pinned–pinned mode and the rigid law's kinks (at a dip, at a flat).
     fn highest(&self) -> f64 {
         [self.track, self.contact, self.irregularity, self.flat].into_iter().fold(0.0f64, f64::max)
     }
@@ -123,12 +127,12 @@ fn frequencies(track: &Track, train: &Train) -> Result<Frequencies, SolverError>
     let irregularity = track.irregularity().and_then(|i| i.shortest_wavelength()).map_or(0.0, |l| train.speed / l);
     // Under the rigid law a wheel with a mass follows the rail itself (no contact body).
     let held = (0..sys.nw).any(|j| sys.wheel_mass(j) > 0.0);
-    let kink = match track.irregularity() {
-        Some(i) if held && sys.contact_law.is_rigid() => {
-            train.speed * train.speed * i.curvature_jump() / (KINK_REFERENCE_STEPS * RIGID_VELOCITY_ERROR)
-        }
-        _ => 0.0,
+    let rigid = held && sys.contact_law.is_rigid();
+    let kink_of = |jump: f64| {
+        if rigid { train.speed * train.speed * jump / (KINK_REFERENCE_STEPS * RIGID_VELOCITY_ERROR) } else { 0.0 }
     };
+    let kink = track.irregularity().map_or(0.0, |i| kink_of(i.curvature_jump()));
+    let flat_kink = train.defects.curvature_jump().map_or(0.0, |(_, jump)| kink_of(jump));
     let f_beam = if track.pad_props.is_none() && track.foundation.is_none() {
         simply_supported_frequency(ei, m, track.length)
     } else {
@@ -137,7 +141,7 @@ fn frequencies(track: &Track, train: &Train) -> Result<Frequencies, SolverError>
     let f_zones = zone_loaded_frequency(track, mw);
     let track_modes = [f_res, f_pass, f_beam, f_zones, sleeper_frequency(track)].into_iter().fold(0.0f64, f64::max);
     let flat = train.defects.shortest().map_or(0.0, |(_, l)| train.speed / l);
-    Ok(Frequencies { track: track_modes, contact, pinned, irregularity, kink, flat })
+    Ok(Frequencies { track: track_modes, contact, pinned, irregularity, kink, flat_kink, flat })
 }
 
 /// The loaded track of report eq. 5 under the heaviest unsprung mass `mw` \[kg\], and the
@@ -231,6 +235,8 @@ enum Binding {
     Kink,
     /// The shortest wheel flat.
     Flat,
+    /// The curvature jump of a wheel flat under the rigid law: blamed on the flat's length.
+    FlatKink,
 }
 
 /// Steps per period of the contact frequency under [`Accuracy::Standard`]:
@@ -263,6 +269,7 @@ fn automatic_step(s: &SolverParams, f: &Frequencies, (n_contact, pinned): (f64, 
     let n = s.steps_per_period;
     let terms = [
         (f.flat, n, Binding::Flat),
+        (f.flat_kink, n, Binding::FlatKink),
         (f.irregularity, n, Binding::Irregularity),
         (f.kink, n, Binding::Kink),
         (f.track, n, Binding::Speed),
@@ -297,6 +304,11 @@ fn blame(track: &Track, train: &Train, binding: Binding) -> (String, f64) {
                 return (format!("train.wheel_defects[{i}].length"), l);
             }
         }
+        Binding::FlatKink => {
+            if let Some((i, _)) = train.defects.curvature_jump() {
+                return (format!("train.wheel_defects[{i}].length"), train.defects.flats()[i].length());
+            }
+        }
         Binding::Irregularity | Binding::Kink => {
             if let Some(irr) = track.irregularity()
                 && let Some(l) = irr.shortest_wavelength()
@@ -328,11 +340,17 @@ pub(crate) fn time_stepping(s: &SolverParams, track: &Track, train: &Train) -> R
         None => (grid_time_step(dt_auto).map_or(dt_auto, |g| g.0), blamed.0.as_str(), blamed.1),
         Some(dt) => (check_time_step(dt, v, h, f_max)?, "solver.time_step", dt),
     };
-    let hint = if s.time_step.is_none() && binding == Binding::Kink {
-        " (the rigid law holds the wheel to the dip, whose curvature jumps at its ends; a contact \
-         spring, train.contact, smooths the jump, or set solver.time_step)"
-    } else {
-        ""
+    let hint = match binding {
+        _ if s.time_step.is_some() => "",
+        Binding::Kink => {
+            " (the rigid law holds the wheel to the dip, whose curvature jumps at its ends; a contact \
+             spring, train.contact, smooths the jump, or set solver.time_step)"
+        }
+        Binding::FlatKink => {
+            " (the rigid law holds the wheel to the flat's profile, whose curvature jumps at its ends; \
+             a contact spring, train.contact, smooths the jump, or set solver.time_step)"
+        }
+        _ => "",
     };
     if dt.is_nan() || dt < MIN_TIME_STEP {
         return Err(SolverError::invalid(

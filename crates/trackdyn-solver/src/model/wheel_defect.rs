@@ -93,6 +93,14 @@ impl WheelDefects {
         }
     }
 
+    /// The largest jump of the curvature r″ that a flat puts under its wheel, and the flat's
+    /// index in `train.wheel_defects`: 2π²·d/l² \[1/m\] at the flat's two ends, as at a cosine
+    /// dip of its depth and length; `None` without flats.
+    pub fn curvature_jump(&self) -> Option<(usize, f64)> {
+        let jumps = self.flats.iter().map(|f| 2.0 * PI * PI * f.depth / (f.length * f.length));
+        jumps.enumerate().max_by(|a, b| a.1.total_cmp(&b.1))
+    }
+
     /// The shortest flat (its index in `train.wheel_defects` and its length \[m\]), whose
     /// passage time l/V the time step must resolve; `None` without flats.
     pub fn shortest(&self) -> Option<(usize, f64)> {
