@@ -549,6 +549,49 @@ mod tests {
         assert_eq!(e.matches("wavelength_min").count(), 1, "{e}");
     }
 
+    /// The bounds of `validate` at their edges: a dip of exactly the largest depth is taken and
+    /// one just deeper is refused; a random profile's band must be wider than nothing
+    /// (wavelength_max = wavelength_min is refused) and its ramp longer than nothing; two zero
+    /// wavelengths are refused once each, on their own fields.
+    #[test]
+    fn the_bounds_hold_at_their_edges() {
+        let check = |p: &IrregularityParams, length: f64| {
+            let mut ck = Checker::default();
+            let irr = Irregularity::validate(p, length, "track.irregularity", &mut ck);
+            ck.finish().map(|()| irr.is_some()).map_err(|e| e.to_string())
+        };
+        let dip = |depth: f64| IrregularityParams::CosineDip { depth, length: 2.0, centre: 10.0 };
+        assert_eq!(check(&dip(MAX_IRREGULARITY), 20.0), Ok(true));
+        let e = check(&dip(MAX_IRREGULARITY * (1.0 + 1e-12)), 20.0).unwrap_err();
+        assert!(e.contains("track.irregularity.depth: must be at most 0.05 m"), "{e}");
+        let band = |l1: f64, l2: f64, ramp: Option<f64>| match random(l1, 50) {
+            IrregularityParams::Random { spectrum, seed, components, .. } => IrregularityParams::Random {
+                spectrum,
+                wavelength_min: l1,
+                wavelength_max: l2,
+                seed,
+                components,
+                ramp_length: ramp,
+            },
+            _ => unreachable!(),
+        };
+        let e = check(&band(2.0, 2.0, None), 20.0).unwrap_err();
+        assert!(e.contains("track.irregularity.wavelength_max: must be > wavelength_min (2 m), got 2"), "{e}");
+        let e = check(&band(1.0, 5.0, Some(0.0)), 20.0).unwrap_err();
+        assert!(e.contains("track.irregularity.ramp_length: must be > 0 and at most track.length/2"), "{e}");
+        let e = check(&band(0.0, 0.0, None), 20.0).unwrap_err();
+        assert_eq!((e.matches("wavelength_min").count(), e.matches("wavelength_max").count()), (1, 1), "{e}");
+    }
+
+    /// A grid of exactly the largest node count (16 nodes per λ_min of 0.0625 m over 15,625 m:
+    /// 4e6, with 10 harmonics) is drawn, not refused.
+    #[test]
+    fn a_grid_of_exactly_the_node_bound_is_drawn() {
+        let mut ck = Checker::default();
+        let irr = Irregularity::validate(&random(0.0625, 10), 15_625.0, "track.irregularity", &mut ck);
+        assert!(ck.finish().is_ok() && irr.is_some());
+    }
+
     /// A random profile of German-low harmonics between 1 and 5 m, `components` of them.
     fn random(wavelength_min: f64, components: u32) -> IrregularityParams {
         IrregularityParams::Random {
