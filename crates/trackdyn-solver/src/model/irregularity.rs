@@ -592,6 +592,31 @@ mod tests {
         assert!(ck.finish().is_ok() && irr.is_some());
     }
 
+    /// The harmonics are one per bin of N equal bins over [2π/λ_max, 2π/λ_min]: between 2 and
+    /// 40 m with 64 of them, Ω_k lies in its own bin (so none is shorter than λ_min), and each
+    /// amplitude is √(2·S(Ω_k)·ΔΩ) with ΔΩ the bin's width (1e-12). The Welch and variance
+    /// tests of the drawn profiles cannot see a band that runs past 2π/λ_min: the spectra fall
+    /// so fast there that the extra harmonics add almost nothing to either.
+    #[test]
+    fn the_harmonics_fill_the_band_one_per_bin() {
+        let mut p = random(2.0, 64);
+        if let IrregularityParams::Random { wavelength_max, .. } = &mut p {
+            *wavelength_max = 40.0;
+        }
+        let mut ck = Checker::default();
+        let irr = Irregularity::validate(&p, 100.0, "track.irregularity", &mut ck).unwrap();
+        let Kind::Random(r) = &irr.kind else { unreachable!() };
+        let (w1, w2) = (2.0 * PI / 40.0, 2.0 * PI / 2.0);
+        let dw = (w2 - w1) / 64.0;
+        assert_eq!(r.omega.len(), 64);
+        for (k, (&w, &a)) in r.omega.iter().zip(&r.amp).enumerate() {
+            let (lo, hi) = (w1 + k as f64 * dw, w1 + (k + 1) as f64 * dw);
+            assert!(w >= lo * (1.0 - 1e-12) && w <= hi * (1.0 + 1e-12), "Ω_{k} = {w} outside [{lo}, {hi}]");
+            let want = (2.0 * psd(Spectrum::GermanLow, w) * dw).sqrt();
+            assert!((a / want - 1.0).abs() < 1e-12, "amplitude {k}: {a} against {want}");
+        }
+    }
+
     /// A random profile of German-low harmonics between 1 and 5 m, `components` of them.
     fn random(wavelength_min: f64, components: u32) -> IrregularityParams {
         IrregularityParams::Random {
