@@ -617,6 +617,30 @@ mod tests {
         }
     }
 
+    /// `at_exact` of a random profile is the harmonic sum itself, the reference the validation
+    /// tests hold the grid's interpolation to: between the end ramps (5 m each on a 40 m track)
+    /// r, r′ and r″ equal Σ a_k·cos(Ω_k·x + φ_k) and its derivatives written here, to 1e-12 of
+    /// the sum of |terms| (round-off), at points off the grid's nodes.
+    #[test]
+    fn at_exact_of_a_random_profile_is_the_harmonic_sum() {
+        let mut ck = Checker::default();
+        let irr = Irregularity::validate(&random(1.0, 50), 40.0, "track.irregularity", &mut ck).unwrap();
+        let Kind::Random(p) = &irr.kind else { unreachable!() };
+        for x in [7.013, 19.9871, 33.3333] {
+            let (mut r, mut r1, mut r2, mut scale) = (0.0, 0.0, 0.0, [0.0f64; 3]);
+            for k in 0..p.omega.len() {
+                let (a, w) = (p.amp[k], p.omega[k]);
+                let (sn, c) = (w * x + p.phase[k]).sin_cos();
+                (r, r1, r2) = (r + a * c, r1 - a * w * sn, r2 - a * w * w * c);
+                scale = [scale[0] + a, scale[1] + a * w, scale[2] + a * w * w];
+            }
+            let e = irr.at_exact(x);
+            for (got, want, sc) in [(e.r, r, scale[0]), (e.r1, r1, scale[1]), (e.r2, r2, scale[2])] {
+                assert!((got - want).abs() <= 1e-12 * sc, "at {x} m: {got} against {want}");
+            }
+        }
+    }
+
     /// A random profile of German-low harmonics between 1 and 5 m, `components` of them.
     fn random(wavelength_min: f64, components: u32) -> IrregularityParams {
         IrregularityParams::Random {
