@@ -641,6 +641,28 @@ mod tests {
         }
     }
 
+    /// The field `wavelength_field` names for a too-fine step is the one whose value sets the
+    /// shortest wavelength: the dip's `length` and the random profile's `wavelength_min`, the
+    /// fields validate names when those values are bad.
+    #[test]
+    fn the_wavelength_field_is_the_one_that_sets_the_shortest_wavelength() {
+        let named = |p: &IrregularityParams| {
+            let mut ck = Checker::default();
+            Irregularity::validate(p, 20.0, "track.irregularity", &mut ck);
+            ck.finish().unwrap_err().to_string()
+        };
+        let dip = |length: f64| IrregularityParams::CosineDip { depth: 0.001, length, centre: 10.0 };
+        let mut ck = Checker::default();
+        let d = Irregularity::validate(&dip(1.0), 20.0, "track.irregularity", &mut ck).unwrap();
+        assert_eq!(d.shortest_wavelength(), Some(1.0));
+        let e = named(&dip(-1.0));
+        assert!(e.contains(&format!("track.irregularity.{}: ", d.wavelength_field())), "{e}");
+        let r = Irregularity::validate(&random(1.0, 20), 20.0, "track.irregularity", &mut ck).unwrap();
+        assert_eq!(r.shortest_wavelength(), Some(1.0));
+        let e = named(&random(-1.0, 20));
+        assert!(e.contains(&format!("track.irregularity.{}: ", r.wavelength_field())), "{e}");
+    }
+
     /// A random profile of German-low harmonics between 1 and 5 m, `components` of them.
     fn random(wavelength_min: f64, components: u32) -> IrregularityParams {
         IrregularityParams::Random {
