@@ -480,11 +480,9 @@ mod tests {
         ParquetTable { schema, batches: vec![batch], metadata: Default::default(), digest: 0 }
     }
 
-    /// A swept seed keeps every digit in its parameter column: seeds below 2^63 as Int64,
-    /// a sweep that reaches 2^63 or more as UInt64 (Int64 would drop those values as null, and
-    /// Float64 round 2^64 - 1 to 2^64).
-    #[test]
-    fn a_swept_seed_of_2_to_the_63_or_more_keeps_its_value() {
+    /// A study sweeping `parameter` over `values` on a 6 m track with a German-low random
+    /// profile under a moving force.
+    fn random_profile_sweep(parameter: &str, values: Json) -> Study {
         let model = serde_json::json!({
             "track": {"length": 6.0,
                       "rail": {"bending_stiffness": 1.26e7, "mass_per_length": 60.0},
@@ -493,11 +491,17 @@ mod tests {
                                        "wavelength_min": 1.0, "wavelength_max": 5.0, "seed": 1}},
             "train": {"speed": 40.0, "vehicles": [{"type": "moving_force", "load": 1.0e5}]}
         });
-        let study = |seeds: Json| {
-            let spec = serde_json::json!({"name": "seeds", "model": model.clone(),
-                "sweep": {"parameter": "track.irregularity.seed", "values": seeds}});
-            Study::from_spec(serde_json::from_value(spec).unwrap(), &model).unwrap()
-        };
+        let spec = serde_json::json!({"name": "sweep", "model": model.clone(),
+            "sweep": {"parameter": parameter, "values": values}});
+        Study::from_spec(serde_json::from_value(spec).unwrap(), &model).unwrap()
+    }
+
+    /// A swept seed keeps every digit in its parameter column: seeds below 2^63 as Int64,
+    /// a sweep that reaches 2^63 or more as UInt64 (Int64 would drop those values as null, and
+    /// Float64 round 2^64 - 1 to 2^64).
+    #[test]
+    fn a_swept_seed_of_2_to_the_63_or_more_keeps_its_value() {
+        let study = |seeds: Json| random_profile_sweep("track.irregularity.seed", seeds);
         let big = study(serde_json::json!([7, 9_223_372_036_854_775_808_u64, u64::MAX]));
         let (f, a) = param_array(&big, 0, &[0, 1, 2]);
         assert_eq!(f.data_type(), &DataType::UInt64);
@@ -553,17 +557,7 @@ mod tests {
     /// stays an Int64 column with nulls in those rows.
     #[test]
     fn an_integer_parameter_with_unset_runs_stays_integer() {
-        let model = serde_json::json!({
-            "track": {"length": 6.0,
-                      "rail": {"bending_stiffness": 1.26e7, "mass_per_length": 60.0},
-                      "pads": {"stiffness": 1.177e8, "spacing": 0.6},
-                      "irregularity": {"kind": "random", "spectrum": "german_low",
-                                       "wavelength_min": 1.0, "wavelength_max": 5.0, "seed": 1}},
-            "train": {"speed": 40.0, "vehicles": [{"type": "moving_force", "load": 1.0e5}]}
-        });
-        let spec = serde_json::json!({"name": "components", "model": model.clone(),
-            "sweep": {"parameter": "track.irregularity.components", "values": [null, 64]}});
-        let study = Study::from_spec(serde_json::from_value(spec).unwrap(), &model).unwrap();
+        let study = random_profile_sweep("track.irregularity.components", serde_json::json!([null, 64]));
         let (f, a) = param_array(&study, 0, &[0, 1]);
         assert_eq!(f.data_type(), &DataType::Int64);
         let v = a.as_primitive::<Int64Type>();
