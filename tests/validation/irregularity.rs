@@ -255,6 +255,36 @@ fn random_profile_rms_agrees_with_a_sampled_rms() {
     assert!((irr.rms(x0, x1) / sampled - 1.0).abs() < 1e-4, "{} vs {sampled}", irr.rms(x0, x1));
 }
 
+/// The RMS against a composite Simpson sum aligned to the grid's nodes. Each cell of the
+/// interpolation is one polynomial (r² of degree 10), so Simpson on 128 panels per cell errs by
+/// at most about (k·Δx)⁴/180 relative, with k = 2·2π/λ_min the highest wavenumber of r² and
+/// Δx = h/128 (h ≈ λ_min/16 here): 8e-12; the round-off of the sum (1.5e5 terms) is ~1e-14.
+/// A tolerance of 1e-10 then sees a quadrature that straddles the nodes, where r‴ jumps
+/// (cuts put off the nodes err by 8e-10).
+#[test]
+fn random_profile_rms_agrees_with_simpson_on_the_grid_cells() {
+    let irr = random("german_low", 1.0, 30.0, 7, 100.0, 10.0);
+    let h = irr.grid_step().unwrap();
+    let (i0, i1) = ((13.3 / h).ceil(), (87.1 / h).floor());
+    let (x0, x1) = (i0 * h, i1 * h);
+    let panels = 128 * (i1 - i0) as usize;
+    let dx = (x1 - x0) / panels as f64;
+    let f = |i: usize| irr.at(x0 + i as f64 * dx).r.powi(2);
+    let inner: f64 = (1..panels).map(|i| f(i) * if i % 2 == 1 { 4.0 } else { 2.0 }).sum();
+    let simpson = ((f(0) + inner + f(panels)) * dx / 3.0 / (x1 - x0)).sqrt();
+    let rms = irr.rms(x0, x1);
+    assert!((rms / simpson - 1.0).abs() < 1e-10, "{rms} vs Simpson {simpson}");
+}
+
+/// Over an empty window the RMS is |r| at the point (the module's rule for x1 <= x0), not
+/// the 0/0 of an integral over nothing.
+#[test]
+fn rms_over_an_empty_window_is_the_magnitude_at_the_point() {
+    let irr = build(json!({"kind": "cosine_dip", "depth": 2e-3, "length": 4.0, "centre": 5.0}), 10.0);
+    assert_eq!(irr.rms(5.0, 5.0), 2e-3);
+    assert_eq!(irr.rms(6.0, 4.0), irr.at(6.0).r.abs());
+}
+
 /// The grid interpolation: C² across the nodes (r, r′, r″ from both sides agree to
 /// round-off) and close to the harmonic sum between them.
 #[test]
