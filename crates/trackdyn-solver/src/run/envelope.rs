@@ -6,6 +6,7 @@ use crate::model::Model;
 use crate::model::track::RailPoint;
 use crate::model::vehicle::{BodyRole, DofKind};
 use crate::run::observe::{Butterworth, Observer};
+use crate::run::peak::Peak;
 use crate::run::results::{Results, Span, VehicleResult, WHEEL_MAXIMA, WheelMaxima, WheelResult};
 use crate::run::view::StepView;
 use crate::run::zone_envelope::ZoneEnvelope;
@@ -68,12 +69,12 @@ pub struct Envelope {
     /// Each pad in the window: its rail DOF, the slab DOFs under it with their weights, and
     /// its stiffness and damping.
     pads: Vec<WindowPad>,
-    pad_force: Extremes,
+    pad_force: Peak,
     slab_nodes: Vec<usize>,
-    slab_defl: Extremes,
+    slab_defl: Peak,
     /// Each foundation node in the window with the foundation's stiffness and damping there.
     found_nodes: Vec<(usize, (f64, f64))>,
-    found_load: Extremes,
+    found_load: Peak,
     contact: ContactLoss,
     /// The zones' and the sleepers' maxima.
     parts: ZoneEnvelope,
@@ -178,11 +179,11 @@ impl Envelope {
             vehicle_bogie_window: vec![Extremes::default(); nv],
             bounce_dofs,
             pads,
-            pad_force: Extremes::default(),
+            pad_force: Peak::default(),
             slab_nodes,
-            slab_defl: Extremes::default(),
+            slab_defl: Peak::default(),
             found_nodes,
-            found_load: Extremes::default(),
+            found_load: Peak::default(),
             contact: ContactLoss::new(nw),
             parts: ZoneEnvelope::new(model),
             surface_sq: (0.0, 0),
@@ -237,15 +238,9 @@ impl Envelope {
     }
 
     fn observe_track(&mut self, s: &StepView<'_>) {
-        for (rw, comb, (kp, cp)) in &self.pads {
-            self.pad_force.push(s.pad_force(*rw, comb, *kp, *cp));
-        }
-        for &d in &self.slab_nodes {
-            self.slab_defl.push(s.u[d]);
-        }
-        for &(d, (kf, cf)) in &self.found_nodes {
-            self.found_load.push(kf * s.u[d] + cf * s.ud[d]);
-        }
+        self.pad_force.push_all(&self.pads, |(rw, comb, (kp, cp))| s.pad_force(*rw, comb, *kp, *cp));
+        self.slab_defl.push_all(&self.slab_nodes, |&d| s.u[d]);
+        self.found_load.push_all(&self.found_nodes, |&(d, (kf, cf))| kf * s.u[d] + cf * s.ud[d]);
     }
 
     /// Per-wheel results.

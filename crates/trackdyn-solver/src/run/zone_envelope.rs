@@ -5,29 +5,9 @@
 //! ([`crate::run::envelope::Envelope`]), which calls it after every committed step.
 
 use crate::model::Model;
+use crate::run::peak::Peak;
 use crate::run::results::{SleeperResult, ZoneResult};
 use crate::run::view::StepView;
-
-/// A running maximum (NaN when nothing was pushed).
-#[derive(Debug, Clone, Copy)]
-struct Extremes {
-    max: f64,
-}
-
-impl Default for Extremes {
-    fn default() -> Self {
-        Extremes { max: f64::NEG_INFINITY }
-    }
-}
-
-impl Extremes {
-    fn push(&mut self, v: f64) {
-        self.max = self.max.max(v);
-    }
-    fn max_or_nan(&self) -> f64 {
-        if self.max.is_finite() { self.max } else { f64::NAN }
-    }
-}
 
 /// A pad watched: rail DOF, the DOFs under it with their weights, stiffness and damping.
 type PadWatch = (usize, Vec<(usize, f64)>, (f64, f64));
@@ -40,11 +20,11 @@ struct ZoneWatch {
     found_nodes: Vec<(usize, (f64, f64))>,
     /// Sleeper DOFs with their ballast stiffness and damping.
     sleepers: Vec<(usize, (f64, f64))>,
-    pad_force: Extremes,
-    slab_defl: Extremes,
-    found_load: Extremes,
-    sleeper_disp: Extremes,
-    ballast_force: Extremes,
+    pad_force: Peak,
+    slab_defl: Peak,
+    found_load: Peak,
+    sleeper_disp: Peak,
+    ballast_force: Peak,
 }
 
 /// The envelopes of every zone, in the order of `track.zones`, and of the sleepers in the
@@ -97,26 +77,18 @@ impl ZoneEnvelope {
     /// Watch one committed step.
     pub(crate) fn observe(&mut self, s: &StepView<'_>) {
         for z in self.zones.iter_mut().chain(self.sleepers.as_mut()) {
-            for (rw, comb, (kp, cp)) in &z.pads {
-                z.pad_force.push(s.pad_force(*rw, comb, *kp, *cp));
-            }
-            for &d in &z.slab_nodes {
-                z.slab_defl.push(s.u[d]);
-            }
-            for &(d, (kf, cf)) in &z.found_nodes {
-                z.found_load.push(kf * s.u[d] + cf * s.ud[d]);
-            }
-            for &(d, (kb, cb)) in &z.sleepers {
-                z.sleeper_disp.push(s.u[d]);
-                z.ballast_force.push(kb * s.u[d] + cb * s.ud[d]);
-            }
+            z.pad_force.push_all(&z.pads, |(rw, comb, (kp, cp))| s.pad_force(*rw, comb, *kp, *cp));
+            z.slab_defl.push_all(&z.slab_nodes, |&d| s.u[d]);
+            z.found_load.push_all(&z.found_nodes, |&(d, (kf, cf))| kf * s.u[d] + cf * s.ud[d]);
+            z.sleeper_disp.push_all(&z.sleepers, |&(d, _)| s.u[d]);
+            z.ballast_force.push_all(&z.sleepers, |&(d, (kb, cb))| kb * s.u[d] + cb * s.ud[d]);
         }
     }
 
     /// The results of each zone, for the layers `model`'s track has.
     pub(crate) fn zones(&self, model: &Model) -> Vec<ZoneResult> {
         let tr = &model.track;
-        let m = |e: &Extremes, has: bool| has.then(|| e.max_or_nan());
+        let m = |e: &Peak, has: bool| has.then(|| e.max_or_nan());
         let sl = tr.sleepers.is_some();
         self.zones
             .iter()
