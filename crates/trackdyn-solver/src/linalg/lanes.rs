@@ -98,6 +98,14 @@ impl SimdLevel {
     }
 }
 
+/// Run `op` compiled for the widest level this CPU runs: a plain loop inside
+/// `op.with_simd` is then vectorised by the compiler for that level's registers. Elementwise
+/// products and sums (never fused: Rust does not contract a·b + c) give the same bits at
+/// every level, so this is for speed only.
+pub fn widest<Op: WithSimd>(op: Op) -> Op::Output {
+    dispatch(SimdLevel::detect(), op)
+}
+
 /// Run `op` compiled for `level` (scalar code where the CPU lacks it: every level gives the
 /// same bits, and a block's stride is a multiple of every narrower width).
 fn dispatch<Op: WithSimd>(level: SimdLevel, op: Op) -> Op::Output {

@@ -236,6 +236,12 @@ impl Motion {
     /// Velocities, accelerations and history terms of the step whose displacements were just
     /// put in place, in one pass over the DOFs.
     pub fn advance(&mut self, int: &Integrator) {
+        crate::linalg::lanes::widest(Advance { motion: self, int });
+    }
+
+    /// [`Motion::advance`]'s loop, inlined into the code compiled for the CPU's widest vectors.
+    #[inline(always)]
+    fn advance_here(&mut self, int: &Integrator) {
         let (nm, s, alpha) = (&int.newmark, int.inertia, int.alpha);
         let (hht, keep) = (!self.e.is_empty(), !self.xdd.is_empty());
         let (e, xa, xdd) = (&mut self.e, &mut self.xa, &mut self.xdd);
@@ -250,5 +256,22 @@ impl Motion {
                 xa[i] = s * (ha - alpha * e[i]);
             }),
         }
+    }
+}
+
+/// [`Motion::advance`] as an operation compiled per SIMD level (the elementwise loop is the
+/// same code at every level and gives the same bits; wider registers only take fewer
+/// instructions).
+struct Advance<'a> {
+    motion: &'a mut Motion,
+    int: &'a Integrator,
+}
+
+impl pulp::WithSimd for Advance<'_> {
+    type Output = ();
+
+    #[inline(always)]
+    fn with_simd<S: pulp::Simd>(self, _simd: S) {
+        self.motion.advance_here(self.int);
     }
 }
