@@ -230,6 +230,7 @@ impl LaneBlock {
             self.n
         );
         match self.stride {
+            8 if sources.len() == 8 && transpose::gather8(self.level, &mut self.data, sources) => {}
             8 => transpose_in::<8>(&mut self.data, sources),
             4 => transpose_in::<4>(&mut self.data, sources),
             2 => transpose_in::<2>(&mut self.data, sources),
@@ -255,6 +256,7 @@ impl LaneBlock {
             self.n
         );
         match self.stride {
+            8 if targets.len() == 8 && transpose::scatter8(self.level, &self.data, targets) => {}
             8 => transpose_out::<8>(&self.data, targets),
             4 => transpose_out::<4>(&self.data, targets),
             2 => transpose_out::<2>(&self.data, targets),
@@ -638,3 +640,4 @@ impl<S: Simd> Kernel<'_, S> {
 
 #[cfg(test)]
 mod tests;
+mod transpose;
