@@ -542,9 +542,7 @@ mod tests {
             components: None,
             ramp_length: None,
         };
-        let mut ck = Checker::default();
-        assert!(Irregularity::validate(&p, 80.0, "track.irregularity", &mut ck).is_none());
-        let e = ck.finish().unwrap_err().to_string();
+        let e = refused(&p, 80.0);
         assert!(e.contains("track.irregularity.wavelength_min: must be a finite number > 0"), "{e}");
         assert_eq!(e.matches("wavelength_min").count(), 1, "{e}");
     }
@@ -587,9 +585,7 @@ mod tests {
     /// 4e6, with 10 harmonics) is drawn, not refused.
     #[test]
     fn a_grid_of_exactly_the_node_bound_is_drawn() {
-        let mut ck = Checker::default();
-        let irr = Irregularity::validate(&random(0.0625, 10), 15_625.0, "track.irregularity", &mut ck);
-        assert!(ck.finish().is_ok() && irr.is_some());
+        valid(&random(0.0625, 10), 15_625.0);
     }
 
     /// The harmonics are one per bin of N equal bins over [2π/λ_max, 2π/λ_min]: between 2 and
@@ -603,8 +599,7 @@ mod tests {
         if let IrregularityParams::Random { wavelength_max, .. } = &mut p {
             *wavelength_max = 40.0;
         }
-        let mut ck = Checker::default();
-        let irr = Irregularity::validate(&p, 100.0, "track.irregularity", &mut ck).unwrap();
+        let irr = valid(&p, 100.0);
         let Kind::Random(r) = &irr.kind else { unreachable!() };
         let (w1, w2) = (2.0 * PI / 40.0, 2.0 * PI / 2.0);
         let dw = (w2 - w1) / 64.0;
@@ -623,8 +618,7 @@ mod tests {
     /// the sum of |terms| (round-off), at points off the grid's nodes.
     #[test]
     fn at_exact_of_a_random_profile_is_the_harmonic_sum() {
-        let mut ck = Checker::default();
-        let irr = Irregularity::validate(&random(1.0, 50), 40.0, "track.irregularity", &mut ck).unwrap();
+        let irr = valid(&random(1.0, 50), 40.0);
         let Kind::Random(p) = &irr.kind else { unreachable!() };
         for x in [7.013, 19.9871, 33.3333] {
             let (mut r, mut r1, mut r2, mut scale) = (0.0, 0.0, 0.0, [0.0f64; 3]);
@@ -646,21 +640,32 @@ mod tests {
     /// fields validate names when those values are bad.
     #[test]
     fn the_wavelength_field_is_the_one_that_sets_the_shortest_wavelength() {
-        let named = |p: &IrregularityParams| {
-            let mut ck = Checker::default();
-            Irregularity::validate(p, 20.0, "track.irregularity", &mut ck);
-            ck.finish().unwrap_err().to_string()
-        };
         let dip = |length: f64| IrregularityParams::CosineDip { depth: 0.001, length, centre: 10.0 };
-        let mut ck = Checker::default();
-        let d = Irregularity::validate(&dip(1.0), 20.0, "track.irregularity", &mut ck).unwrap();
+        let d = valid(&dip(1.0), 20.0);
         assert_eq!(d.shortest_wavelength(), Some(1.0));
-        let e = named(&dip(-1.0));
+        let e = refused(&dip(-1.0), 20.0);
         assert!(e.contains(&format!("track.irregularity.{}: ", d.wavelength_field())), "{e}");
-        let r = Irregularity::validate(&random(1.0, 20), 20.0, "track.irregularity", &mut ck).unwrap();
+        let r = valid(&random(1.0, 20), 20.0);
         assert_eq!(r.shortest_wavelength(), Some(1.0));
-        let e = named(&random(-1.0, 20));
+        let e = refused(&random(-1.0, 20), 20.0);
         assert!(e.contains(&format!("track.irregularity.{}: ", r.wavelength_field())), "{e}");
+    }
+
+    /// `p` validated under `track.irregularity` for a track `length` m long; panics if the
+    /// checker refused anything.
+    fn valid(p: &IrregularityParams, length: f64) -> Irregularity {
+        let mut ck = Checker::default();
+        let irr = Irregularity::validate(p, length, "track.irregularity", &mut ck);
+        ck.finish().unwrap();
+        irr.expect("validated")
+    }
+
+    /// The message of the checker refusing `p` for a track `length` m long (validate then
+    /// gives no irregularity); panics if it is accepted.
+    fn refused(p: &IrregularityParams, length: f64) -> String {
+        let mut ck = Checker::default();
+        assert!(Irregularity::validate(p, length, "track.irregularity", &mut ck).is_none(), "{p:?} was accepted");
+        ck.finish().unwrap_err().to_string()
     }
 
     /// A random profile of German-low harmonics between 1 and 5 m, `components` of them.
@@ -680,9 +685,7 @@ mod tests {
     /// 3.2e9 harmonic evaluations, over the 2e9 allowed, and refused on `components`.
     #[test]
     fn components_times_grid_nodes_beyond_the_work_bound_is_refused() {
-        let mut ck = Checker::default();
-        assert!(Irregularity::validate(&random(0.5, MAX_COMPONENTS), 1000.0, "track.irregularity", &mut ck).is_none());
-        let e = ck.finish().unwrap_err().to_string();
+        let e = refused(&random(0.5, MAX_COMPONENTS), 1000.0);
         assert!(e.contains("track.irregularity.components: times the 32000 grid nodes"), "{e}");
         assert!(e.contains("gives 3200000000 harmonic evaluations (at most 2000000000)"), "{e}");
     }
@@ -691,9 +694,7 @@ mod tests {
     /// needs 16 million nodes, over the 4 million allowed, and is refused on `wavelength_min`.
     #[test]
     fn a_grid_beyond_its_node_bound_is_refused() {
-        let mut ck = Checker::default();
-        assert!(Irregularity::validate(&random(0.001, 10), 1000.0, "track.irregularity", &mut ck).is_none());
-        let e = ck.finish().unwrap_err().to_string();
+        let e = refused(&random(0.001, 10), 1000.0);
         assert!(e.contains("track.irregularity.wavelength_min: is too short for track.length (1000 m)"), "{e}");
         assert!(e.contains("the grid would need 16000000 nodes (at most 4000000)"), "{e}");
     }
@@ -705,8 +706,7 @@ mod tests {
     /// the restarts the rotations' round-off accumulates over the nodes: 3.0e-12.
     #[test]
     fn the_grid_keeps_its_round_off_small_to_the_far_end() {
-        let mut ck = Checker::default();
-        let irr = Irregularity::validate(&random(0.25, 200), 2000.0, "track.irregularity", &mut ck).unwrap();
+        let irr = valid(&random(0.25, 200), 2000.0);
         let Kind::Random(p) = &irr.kind else { unreachable!() };
         let (n, h) = (p.nodes.len(), p.h);
         let (mut r_max, mut r_err) = (0.0f64, 0.0f64);
@@ -723,9 +723,7 @@ mod tests {
     /// interpolation reads no node past the grid.
     #[test]
     fn a_random_profile_is_zero_at_the_far_end_of_the_track() {
-        let mut ck = Checker::default();
-        let irr = Irregularity::validate(&random(1.0, 50), 8.0, "track.irregularity", &mut ck).unwrap();
-        ck.finish().unwrap();
+        let irr = valid(&random(1.0, 50), 8.0);
         for s in [irr.at(8.0), irr.at_exact(8.0)] {
             assert!(s.r.abs() < 1e-20 && s.r1.abs() < 1e-18 && s.r2.abs() < 1e-16, "{s:?} at the end");
         }
@@ -738,17 +736,12 @@ mod tests {
     /// random profile has no jump.
     #[test]
     fn a_cosine_dip_s_curvature_jump_is_that_of_its_profile() {
-        let dip = |depth: f64, length: f64| {
-            let p = IrregularityParams::CosineDip { depth, length, centre: 10.0 };
-            let mut ck = Checker::default();
-            Irregularity::validate(&p, 20.0, "track.irregularity", &mut ck).unwrap()
-        };
+        let dip = |depth: f64, length: f64| valid(&IrregularityParams::CosineDip { depth, length, centre: 10.0 }, 20.0);
         let (long, short) = (dip(0.0005, 2.0), dip(0.0005, 1.0));
         let across = long.at(9.0 + 1e-9).r2 - long.at(9.0 - 1e-9).r2;
         assert!((long.curvature_jump() / across - 1.0).abs() < 1e-6, "{} against {across}", long.curvature_jump());
         assert!((short.curvature_jump() / long.curvature_jump() - 4.0).abs() < 1e-12);
-        let mut ck = Checker::default();
-        let rough = Irregularity::validate(&random(1.0, 50), 8.0, "track.irregularity", &mut ck).unwrap();
+        let rough = valid(&random(1.0, 50), 8.0);
         assert_eq!(rough.curvature_jump(), 0.0);
     }
 
