@@ -515,6 +515,14 @@ fn profile_file_errors_name_the_field_the_problem_and_the_line() {
     assert!(e.contains("must hold at least two points, got 1 point(s)"), "{e}");
     let e = err("");
     assert!(e.contains("must hold the header `x_m,z_m`"), "{e}");
+    // The amplitude bound (0.05 m, docs/irregularity.md) on |z|: a point just beyond it, of
+    // either sign, is refused with its value; a point exactly at it is taken.
+    for z in ["-0.0500001", "0.0500001"] {
+        let e = err(&format!("x_m,z_m\n0,0\n1,{z}\n2,0\n"));
+        assert!(e.contains("z_m must be at most 0.05 m in magnitude") && e.contains(&format!("got {z}")), "{e}");
+    }
+    let f = csv(d.path(), "edge.csv", "x_m,z_m\n0,0\n1,-0.05\n2,0.05\n3,0\n");
+    assert_eq!(build(json!({"kind": "profile", "file": f}), 10.0).at(2.0).r, 0.05);
 }
 
 /// Through the model-file reader: a relative `file` is found beside the model file, whatever
