@@ -307,7 +307,7 @@ impl Irregularity {
                     ck.push(&at("wavelength_min"), &c, compact(l1));
                 }
                 let work = f64::from(n) * nodes;
-                if ck.count() == before && work > MAX_HARMONIC_WORK {
+                if ck.count() == before && beyond_work_bound(n, nodes) {
                     let c = format!(
                         "times the {} grid nodes of track.length/wavelength_min gives {} harmonic evaluations (at most {})",
                         compact(nodes.ceil()),
@@ -443,6 +443,12 @@ impl Irregularity {
         }
         (sum / (x1 - x0)).sqrt()
     }
+}
+
+/// Whether `n` harmonics evaluated at `nodes` grid nodes exceed the work bound
+/// [`MAX_HARMONIC_WORK`] (the draw evaluates every harmonic at every node).
+fn beyond_work_bound(n: u32, nodes: f64) -> bool {
+    f64::from(n) * nodes > MAX_HARMONIC_WORK
 }
 
 /// The profile of a file whose points the model's reader loaded (or the error it met),
@@ -688,6 +694,18 @@ mod tests {
         let e = refused(&random(0.5, MAX_COMPONENTS), 1000.0);
         assert!(e.contains("track.irregularity.components: times the 32000 grid nodes"), "{e}");
         assert!(e.contains("gives 3200000000 harmonic evaluations (at most 2000000000)"), "{e}");
+    }
+
+    /// The work bound at its edge: 500 harmonics on 4e6 nodes (the largest grid) or 100,000
+    /// on 20,000 are exactly the 2e9 evaluations allowed; one more harmonic, or a grid a
+    /// fraction of a node longer, is beyond it. (Drawing a profile at the edge takes seconds,
+    /// so the edge is tested on the predicate `validate` uses.)
+    #[test]
+    fn the_work_bound_allows_exactly_its_evaluations() {
+        assert!(!beyond_work_bound(500, MAX_GRID_NODES));
+        assert!(beyond_work_bound(501, MAX_GRID_NODES));
+        assert!(!beyond_work_bound(MAX_COMPONENTS, 20_000.0));
+        assert!(beyond_work_bound(MAX_COMPONENTS, 20_000.5));
     }
 
     /// The grid bound is on 16 nodes per λ_min over the track: λ_min = 1 mm on a 1 km track
