@@ -217,7 +217,9 @@ impl LaneBlock {
     }
 
     /// Set every lane at once: lane l from `sources[l]` (length n each), eight rows of a lane
-    /// at a time, so that the rows a block of eight touches stay in the first-level cache.
+    /// at a time, so that the rows a block of eight touches stay in the first-level cache
+    /// (at a stride of eight on AVX2 or AVX-512, as 8 × 8 transposes in registers, which also
+    /// set the padding lanes past `lanes` to 0; no kernel reads them into a lane's result).
     ///
     /// # Panics
     /// If there is not one source of length n per lane.
@@ -230,7 +232,7 @@ impl LaneBlock {
             self.n
         );
         match self.stride {
-            8 if sources.len() == 8 && transpose::gather8(self.level, &mut self.data, sources) => {}
+            8 if transpose::gather8(self.level, &mut self.data, sources) => {}
             8 => transpose_in::<8>(&mut self.data, sources),
             4 => transpose_in::<4>(&mut self.data, sources),
             2 => transpose_in::<2>(&mut self.data, sources),
@@ -256,7 +258,7 @@ impl LaneBlock {
             self.n
         );
         match self.stride {
-            8 if targets.len() == 8 && transpose::scatter8(self.level, &self.data, targets) => {}
+            8 if transpose::scatter8(self.level, &self.data, targets) => {}
             8 => transpose_out::<8>(&self.data, targets),
             4 => transpose_out::<4>(&self.data, targets),
             2 => transpose_out::<2>(&self.data, targets),

@@ -1,22 +1,23 @@
-//! The transposes of [`super::LaneBlock::gather`] and [`super::LaneBlock::scatter`] for eight
-//! lanes at a stride of eight, 8 × 8 blocks in vector registers: AVX-512 (a register per row
-//! of eight doubles) and AVX2 (two per row: four 4 × 4 transposes). A copy, so the same bits
-//! as the scalar loops of lanes.rs, which store one double at a time (64 stores per block
-//! of eight rows); for speed only.
+//! The transposes of [`super::LaneBlock::gather`] and [`super::LaneBlock::scatter`] for one
+//! to eight lanes at a stride of eight, 8 × 8 blocks in vector registers: AVX-512 (a register
+//! per row of eight doubles) and AVX2 (two per row: four 4 × 4 transposes). A copy, so the
+//! same bits as the scalar loops of lanes.rs, which store one double at a time (64 stores per
+//! block of eight rows); for speed only.
 
 use super::SimdLevel;
 
 /// Eight rows of eight doubles.
 type Block = [[f64; 8]; 8];
 
-/// Copy the eight `sources` (length n each) into `data` (n rows of eight lanes) with the
-/// kernel of `level`; false (nothing done) where this CPU or this build has none for it.
+/// Copy the `sources` (one to eight, length n each) into `data` (n rows of eight lanes; the
+/// lanes past the sources, a block's padding, are set to 0) with the kernel of `level`; false
+/// (nothing done) where this CPU or this build has none for it.
 pub(super) fn gather8(level: SimdLevel, data: &mut [f64], sources: &[&[f64]]) -> bool {
     arch::run(level, Job::Gather { data, sources })
 }
 
-/// Copy `data` (n rows of eight lanes) out into the eight `targets`, as [`gather8`] the other
-/// way.
+/// Copy the first lanes of `data` (n rows of eight lanes) out into the `targets` (one to
+/// eight), as [`gather8`] the other way.
 pub(super) fn scatter8(level: SimdLevel, data: &[f64], targets: &mut [&mut [f64]]) -> bool {
     arch::run(level, Job::Scatter { data, targets })
 }
@@ -43,14 +44,16 @@ impl Job<'_, '_> {
                 let (rows, _) = data.as_chunks_mut::<8>();
                 let mut blocks = rows.chunks_exact_mut(8);
                 for (b, rb) in (&mut blocks).enumerate() {
-                    let a: Block =
-                        std::array::from_fn(|l| sources[l][8 * b..8 * b + 8].try_into().expect("eight rows"));
+                    let a: Block = std::array::from_fn(|l| match sources.get(l) {
+                        Some(src) => src[8 * b..8 * b + 8].try_into().expect("eight rows"),
+                        None => [0.0; 8],
+                    });
                     rb.copy_from_slice(&k.block(&a));
                 }
                 let tail = blocks.into_remainder();
                 let done = sources[0].len() - tail.len();
                 for (r, row) in tail.iter_mut().enumerate() {
-                    *row = std::array::from_fn(|l| sources[l][done + r]);
+                    *row = std::array::from_fn(|l| sources.get(l).map_or(0.0, |src| src[done + r]));
                 }
             }
             Job::Scatter { data, targets } => {
@@ -58,8 +61,9 @@ impl Job<'_, '_> {
                 let mut blocks = rows.chunks_exact(8);
                 for (b, rb) in (&mut blocks).enumerate() {
                     let a: &Block = rb.try_into().expect("eight rows");
-                    for (l, lane) in k.block(a).iter().enumerate() {
-                        targets[l][8 * b..8 * b + 8].copy_from_slice(lane);
+                    let t = k.block(a);
+                    for (l, target) in targets.iter_mut().enumerate() {
+                        target[8 * b..8 * b + 8].copy_from_slice(&t[l]);
                     }
                 }
                 let tail = blocks.remainder();
