@@ -232,7 +232,7 @@ impl LaneBlock {
             self.n
         );
         match self.stride {
-            8 if transpose::gather8(self.level, &mut self.data, sources) => {}
+            8 if self.isa().is_some_and(|isa| transpose::gather8(isa, &mut self.data, sources)) => {}
             8 => transpose_in::<8>(&mut self.data, sources),
             4 => transpose_in::<4>(&mut self.data, sources),
             2 => transpose_in::<2>(&mut self.data, sources),
@@ -258,7 +258,7 @@ impl LaneBlock {
             self.n
         );
         match self.stride {
-            8 if transpose::scatter8(self.level, &self.data, targets) => {}
+            8 if self.isa().is_some_and(|isa| transpose::scatter8(isa, &self.data, targets)) => {}
             8 => transpose_out::<8>(&self.data, targets),
             4 => transpose_out::<4>(&self.data, targets),
             2 => transpose_out::<2>(&self.data, targets),
@@ -275,6 +275,15 @@ impl LaneBlock {
         let mut out = vec![0.0; self.n];
         self.copy_lane(lane, &mut out);
         out
+    }
+
+    /// The instruction set of the block's register transposes, if its level has one.
+    fn isa(&self) -> Option<transpose::Isa> {
+        match self.level {
+            SimdLevel::Avx512 => Some(transpose::Isa::Avx512),
+            SimdLevel::Avx2 => Some(transpose::Isa::Avx2),
+            SimdLevel::Sse | SimdLevel::Scalar => None,
+        }
     }
 
     fn same_shape(&self, other: &LaneBlock) -> bool {

@@ -4,7 +4,13 @@
 //! same bits as the scalar loops of lanes.rs, which store one double at a time (64 stores per
 //! block of eight rows); for speed only.
 
-use super::SimdLevel;
+/// The instruction set a transpose runs with (lanes.rs maps its SIMD levels onto these; the
+/// others have no kernel here).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(super) enum Isa {
+    Avx512,
+    Avx2,
+}
 
 /// Eight rows of eight doubles.
 type Block = [[f64; 8]; 8];
@@ -12,14 +18,14 @@ type Block = [[f64; 8]; 8];
 /// Copy the `sources` (one to eight, length n each) into `data` (n rows of eight lanes; the
 /// lanes past the sources, a block's padding, are set to 0) with the kernel of `level`; false
 /// (nothing done) where this CPU or this build has none for it.
-pub(super) fn gather8(level: SimdLevel, data: &mut [f64], sources: &[&[f64]]) -> bool {
-    arch::run(level, Job::Gather { data, sources })
+pub(super) fn gather8(isa: Isa, data: &mut [f64], sources: &[&[f64]]) -> bool {
+    arch::run(isa, Job::Gather { data, sources })
 }
 
 /// Copy the first lanes of `data` (n rows of eight lanes) out into the `targets` (one to
 /// eight), as [`gather8`] the other way.
-pub(super) fn scatter8(level: SimdLevel, data: &[f64], targets: &mut [&mut [f64]]) -> bool {
-    arch::run(level, Job::Scatter { data, targets })
+pub(super) fn scatter8(isa: Isa, data: &[f64], targets: &mut [&mut [f64]]) -> bool {
+    arch::run(isa, Job::Scatter { data, targets })
 }
 
 /// The transpose of an 8 × 8 block, out[k][l] = a[l][k], in code compiled for one level (a
@@ -80,28 +86,27 @@ impl Job<'_, '_> {
 
 #[cfg(target_arch = "x86_64")]
 mod arch {
-    use super::{Block, Job, Kernel, SimdLevel};
+    use super::{Block, Isa, Job, Kernel};
     use core::arch::x86_64::{__m256d, __m512d};
     use pulp::x86::{V3, V4};
 
-    /// The job at `level` inside code compiled for it; false without a kernel for it.
-    pub(super) fn run(level: SimdLevel, job: Job<'_, '_>) -> bool {
-        match level {
-            SimdLevel::Avx512 => match V4::try_new() {
+    /// The job with `isa` inside code compiled for it; false where the CPU lacks it.
+    pub(super) fn run(isa: Isa, job: Job<'_, '_>) -> bool {
+        match isa {
+            Isa::Avx512 => match V4::try_new() {
                 Some(s) => s.vectorize(
                     #[inline(always)]
                     || job.run(K4(s)),
                 ),
                 None => return false,
             },
-            SimdLevel::Avx2 => match V3::try_new() {
+            Isa::Avx2 => match V3::try_new() {
                 Some(s) => s.vectorize(
                     #[inline(always)]
                     || job.run(K3(s)),
                 ),
                 None => return false,
             },
-            _ => return false,
         }
         true
     }
@@ -188,10 +193,10 @@ mod arch {
 
 #[cfg(not(target_arch = "x86_64"))]
 mod arch {
-    use super::{Job, SimdLevel};
+    use super::{Isa, Job};
 
     /// No vector kernel off x86-64: the scalar loops of lanes.rs do the job.
-    pub(super) fn run(_: SimdLevel, _: Job<'_, '_>) -> bool {
+    pub(super) fn run(_: Isa, _: Job<'_, '_>) -> bool {
         false
     }
 }
