@@ -259,9 +259,9 @@ fn lane_block_accessors_and_levels() {
 }
 
 /// `gather` and `scatter` move every lane at once exactly as `set_lane` and `copy_lane` one by
-/// one: 1 to 9 lanes (strides 1 to 16 at the levels this CPU runs; eight lanes at AVX2 and
-/// AVX-512 take the register transposes of transpose.rs), lengths that are and are not
-/// multiples of the block of eight rows.
+/// one: 1 to 9 lanes (strides 1 to 16 at the levels this CPU runs; five to eight lanes at
+/// AVX2 and AVX-512, a stride of eight, take the register transposes of transpose.rs), lengths
+/// that are and are not multiples of the block of eight rows.
 #[test]
 fn gather_and_scatter_equal_the_lane_by_lane_copies() {
     let mut rng = Rng(crate::rng::SplitMix64::new(7));

@@ -16,7 +16,7 @@ pub(super) enum Isa {
 type Block = [[f64; 8]; 8];
 
 /// Copy the `sources` (one to eight, length n each) into `data` (n rows of eight lanes; the
-/// lanes past the sources, a block's padding, are set to 0) with the kernel of `level`; false
+/// lanes past the sources, a block's padding, are set to 0) with the kernel of `isa`; false
 /// (nothing done) where this CPU or this build has none for it.
 pub(super) fn gather8(isa: Isa, data: &mut [f64], sources: &[&[f64]]) -> bool {
     arch::run(isa, Job::Gather { data, sources })
@@ -29,8 +29,8 @@ pub(super) fn scatter8(isa: Isa, data: &[f64], targets: &mut [&mut [f64]]) -> bo
 }
 
 /// The transpose of an 8 × 8 block, out[k][l] = a[l][k], in code compiled for one level (a
-/// trait rather than a closure: a closure's body is not compiled with the target features of
-/// the function it is written in, and the intrinsics would not be inlined into it).
+/// trait rather than a closure: written as a closure passed in, the intrinsics were not
+/// inlined, each one a call, and the copy ran some 20 times slower than the scalar loops).
 trait Kernel: Copy {
     fn block(self, a: &Block) -> Block;
 }
@@ -48,6 +48,7 @@ impl Job<'_, '_> {
         match self {
             Job::Gather { data, sources } => {
                 let (rows, _) = data.as_chunks_mut::<8>();
+                let n = rows.len();
                 let mut blocks = rows.chunks_exact_mut(8);
                 for (b, rb) in (&mut blocks).enumerate() {
                     let a: Block = std::array::from_fn(|l| match sources.get(l) {
@@ -57,7 +58,7 @@ impl Job<'_, '_> {
                     rb.copy_from_slice(&k.block(&a));
                 }
                 let tail = blocks.into_remainder();
-                let done = sources[0].len() - tail.len();
+                let done = n - tail.len();
                 for (r, row) in tail.iter_mut().enumerate() {
                     *row = std::array::from_fn(|l| sources.get(l).map_or(0.0, |src| src[done + r]));
                 }
