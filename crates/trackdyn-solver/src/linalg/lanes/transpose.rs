@@ -97,14 +97,14 @@ mod arch {
             Isa::Avx512 => match V4::try_new() {
                 Some(s) => s.vectorize(
                     #[inline(always)]
-                    || job.run(K4(s)),
+                    || job.run(s),
                 ),
                 None => return false,
             },
             Isa::Avx2 => match V3::try_new() {
                 Some(s) => s.vectorize(
                     #[inline(always)]
-                    || job.run(K3(s)),
+                    || job.run(s),
                 ),
                 None => return false,
             },
@@ -112,83 +112,67 @@ mod arch {
         true
     }
 
-    #[derive(Clone, Copy)]
-    struct K4(V4);
-
-    impl Kernel for K4 {
-        #[inline(always)]
-        fn block(self, a: &Block) -> Block {
-            block_v4(self.0, a)
-        }
-    }
-
-    #[derive(Clone, Copy)]
-    struct K3(V3);
-
-    impl Kernel for K3 {
-        #[inline(always)]
-        fn block(self, a: &Block) -> Block {
-            block_v3(self.0, a)
-        }
-    }
-
     /// out[k][l] = a[l][k] with AVX-512: unpack pairs of rows (t), then take 128-bit
     /// quarters twice (shuffle_f64x2: 0x88 takes quarters 0 and 2 of each operand, 0xDD 1
     /// and 3).
-    #[inline(always)]
-    fn block_v4(s: V4, a: &Block) -> Block {
-        let f = s.avx512f;
-        let r = |i: usize| -> __m512d { pulp::cast(a[i]) };
-        // t0 = (a00 a10 a02 a12 a04 a14 a06 a16), t1 the odd columns of rows 0, 1; and so on.
-        let (t0, t1) = (f._mm512_unpacklo_pd(r(0), r(1)), f._mm512_unpackhi_pd(r(0), r(1)));
-        let (t2, t3) = (f._mm512_unpacklo_pd(r(2), r(3)), f._mm512_unpackhi_pd(r(2), r(3)));
-        let (t4, t5) = (f._mm512_unpacklo_pd(r(4), r(5)), f._mm512_unpackhi_pd(r(4), r(5)));
-        let (t6, t7) = (f._mm512_unpacklo_pd(r(6), r(7)), f._mm512_unpackhi_pd(r(6), r(7)));
-        // u0 = columns 0 and 4 of rows 0–3 in pairs, u1 columns 2 and 6, u2 1 and 5, u3 3 and 7;
-        // u4..u7 the same of rows 4–7.
-        let (u0, u1) = (f._mm512_shuffle_f64x2::<0x88>(t0, t2), f._mm512_shuffle_f64x2::<0xDD>(t0, t2));
-        let (u2, u3) = (f._mm512_shuffle_f64x2::<0x88>(t1, t3), f._mm512_shuffle_f64x2::<0xDD>(t1, t3));
-        let (u4, u5) = (f._mm512_shuffle_f64x2::<0x88>(t4, t6), f._mm512_shuffle_f64x2::<0xDD>(t4, t6));
-        let (u6, u7) = (f._mm512_shuffle_f64x2::<0x88>(t5, t7), f._mm512_shuffle_f64x2::<0xDD>(t5, t7));
-        let c = |v: __m512d| -> [f64; 8] { pulp::cast(v) };
-        [
-            c(f._mm512_shuffle_f64x2::<0x88>(u0, u4)),
-            c(f._mm512_shuffle_f64x2::<0x88>(u2, u6)),
-            c(f._mm512_shuffle_f64x2::<0x88>(u1, u5)),
-            c(f._mm512_shuffle_f64x2::<0x88>(u3, u7)),
-            c(f._mm512_shuffle_f64x2::<0xDD>(u0, u4)),
-            c(f._mm512_shuffle_f64x2::<0xDD>(u2, u6)),
-            c(f._mm512_shuffle_f64x2::<0xDD>(u1, u5)),
-            c(f._mm512_shuffle_f64x2::<0xDD>(u3, u7)),
-        ]
+    impl Kernel for V4 {
+        #[inline(always)]
+        fn block(self, a: &Block) -> Block {
+            let f = self.avx512f;
+            let r = |i: usize| -> __m512d { pulp::cast(a[i]) };
+            // t0 = (a00 a10 a02 a12 a04 a14 a06 a16), t1 the odd columns of rows 0, 1; and so on.
+            let (t0, t1) = (f._mm512_unpacklo_pd(r(0), r(1)), f._mm512_unpackhi_pd(r(0), r(1)));
+            let (t2, t3) = (f._mm512_unpacklo_pd(r(2), r(3)), f._mm512_unpackhi_pd(r(2), r(3)));
+            let (t4, t5) = (f._mm512_unpacklo_pd(r(4), r(5)), f._mm512_unpackhi_pd(r(4), r(5)));
+            let (t6, t7) = (f._mm512_unpacklo_pd(r(6), r(7)), f._mm512_unpackhi_pd(r(6), r(7)));
+            // u0 = columns 0 and 4 of rows 0–3 in pairs, u1 columns 2 and 6, u2 1 and 5, u3 3 and 7;
+            // u4..u7 the same of rows 4–7.
+            let (u0, u1) = (f._mm512_shuffle_f64x2::<0x88>(t0, t2), f._mm512_shuffle_f64x2::<0xDD>(t0, t2));
+            let (u2, u3) = (f._mm512_shuffle_f64x2::<0x88>(t1, t3), f._mm512_shuffle_f64x2::<0xDD>(t1, t3));
+            let (u4, u5) = (f._mm512_shuffle_f64x2::<0x88>(t4, t6), f._mm512_shuffle_f64x2::<0xDD>(t4, t6));
+            let (u6, u7) = (f._mm512_shuffle_f64x2::<0x88>(t5, t7), f._mm512_shuffle_f64x2::<0xDD>(t5, t7));
+            let c = |v: __m512d| -> [f64; 8] { pulp::cast(v) };
+            [
+                c(f._mm512_shuffle_f64x2::<0x88>(u0, u4)),
+                c(f._mm512_shuffle_f64x2::<0x88>(u2, u6)),
+                c(f._mm512_shuffle_f64x2::<0x88>(u1, u5)),
+                c(f._mm512_shuffle_f64x2::<0x88>(u3, u7)),
+                c(f._mm512_shuffle_f64x2::<0xDD>(u0, u4)),
+                c(f._mm512_shuffle_f64x2::<0xDD>(u2, u6)),
+                c(f._mm512_shuffle_f64x2::<0xDD>(u1, u5)),
+                c(f._mm512_shuffle_f64x2::<0xDD>(u3, u7)),
+            ]
+        }
     }
 
     /// out[k][l] = a[l][k] with AVX2: four 4 × 4 transposes (unpack pairs, then
     /// permute2f128: 0x20 the low halves of both operands, 0x31 the high ones).
-    #[inline(always)]
-    fn block_v3(s: V3, a: &Block) -> Block {
-        let f = s.avx;
-        let mut out = [[0.0; 8]; 8];
-        for (bi, bj) in [(0, 0), (0, 1), (1, 0), (1, 1)] {
-            // Rows 4bi.. and columns 4bj.. of `a` become rows 4bj.. and columns 4bi.. of `out`.
-            let r: [__m256d; 4] = std::array::from_fn(|i| {
-                let q: [f64; 4] = a[4 * bi + i][4 * bj..4 * bj + 4].try_into().expect("four");
-                pulp::cast(q)
-            });
-            let (t0, t1) = (f._mm256_unpacklo_pd(r[0], r[1]), f._mm256_unpackhi_pd(r[0], r[1]));
-            let (t2, t3) = (f._mm256_unpacklo_pd(r[2], r[3]), f._mm256_unpackhi_pd(r[2], r[3]));
-            let o = [
-                f._mm256_permute2f128_pd::<0x20>(t0, t2),
-                f._mm256_permute2f128_pd::<0x20>(t1, t3),
-                f._mm256_permute2f128_pd::<0x31>(t0, t2),
-                f._mm256_permute2f128_pd::<0x31>(t1, t3),
-            ];
-            for (k, v) in o.into_iter().enumerate() {
-                let q: [f64; 4] = pulp::cast(v);
-                out[4 * bj + k][4 * bi..4 * bi + 4].copy_from_slice(&q);
+    impl Kernel for V3 {
+        #[inline(always)]
+        fn block(self, a: &Block) -> Block {
+            let f = self.avx;
+            let mut out = [[0.0; 8]; 8];
+            for (bi, bj) in [(0, 0), (0, 1), (1, 0), (1, 1)] {
+                // Rows 4bi.. and columns 4bj.. of `a` become rows 4bj.. and columns 4bi.. of `out`.
+                let r: [__m256d; 4] = std::array::from_fn(|i| {
+                    let q: [f64; 4] = a[4 * bi + i][4 * bj..4 * bj + 4].try_into().expect("four");
+                    pulp::cast(q)
+                });
+                let (t0, t1) = (f._mm256_unpacklo_pd(r[0], r[1]), f._mm256_unpackhi_pd(r[0], r[1]));
+                let (t2, t3) = (f._mm256_unpacklo_pd(r[2], r[3]), f._mm256_unpackhi_pd(r[2], r[3]));
+                let o = [
+                    f._mm256_permute2f128_pd::<0x20>(t0, t2),
+                    f._mm256_permute2f128_pd::<0x20>(t1, t3),
+                    f._mm256_permute2f128_pd::<0x31>(t0, t2),
+                    f._mm256_permute2f128_pd::<0x31>(t1, t3),
+                ];
+                for (k, v) in o.into_iter().enumerate() {
+                    let q: [f64; 4] = pulp::cast(v);
+                    out[4 * bj + k][4 * bi..4 * bi + 4].copy_from_slice(&q);
+                }
             }
+            out
         }
-        out
     }
 }
 
