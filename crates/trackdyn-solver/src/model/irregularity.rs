@@ -306,8 +306,8 @@ impl Irregularity {
                     );
                     ck.push(&at("wavelength_min"), &c, compact(l1));
                 }
-                let work = f64::from(n) * nodes;
                 if ck.count() == before && beyond_work_bound(n, nodes) {
+                    let work = f64::from(n) * nodes;
                     let c = format!(
                         "times the {} grid nodes of track.length/wavelength_min gives {} harmonic evaluations (at most {})",
                         compact(nodes.ceil()),

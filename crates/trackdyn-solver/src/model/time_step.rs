@@ -82,7 +82,8 @@ struct Frequencies {
 
 impl Frequencies {
     /// The highest frequency a step must resolve, the user's with at least 4 steps per period:
-    /// every one but the two accuracy terms, the pinned–pinned mode and the rigid law's kinks (at a dip, at a flat).
+    /// every one but the two accuracy terms, the pinned–pinned mode and the rigid law's kinks
+    /// (at a dip, at a flat).
     fn highest(&self) -> f64 {
         [self.track, self.contact, self.irregularity, self.flat].into_iter().fold(0.0f64, f64::max)
     }
@@ -340,17 +341,17 @@ pub(crate) fn time_stepping(s: &SolverParams, track: &Track, train: &Train) -> R
         None => (grid_time_step(dt_auto).map_or(dt_auto, |g| g.0), blamed.0.as_str(), blamed.1),
         Some(dt) => (check_time_step(dt, v, h, f_max)?, "solver.time_step", dt),
     };
-    let hint = match binding {
-        _ if s.time_step.is_some() => "",
-        Binding::Kink => {
-            " (the rigid law holds the wheel to the dip, whose curvature jumps at its ends; a contact \
+    let kink_hint = |held_to: &str| {
+        format!(
+            " (the rigid law holds the wheel to {held_to}, whose curvature jumps at its ends; a contact \
              spring, train.contact, smooths the jump, or set solver.time_step)"
-        }
-        Binding::FlatKink => {
-            " (the rigid law holds the wheel to the flat's profile, whose curvature jumps at its ends; \
-             a contact spring, train.contact, smooths the jump, or set solver.time_step)"
-        }
-        _ => "",
+        )
+    };
+    let hint = match binding {
+        _ if s.time_step.is_some() => String::new(),
+        Binding::Kink => kink_hint("the dip"),
+        Binding::FlatKink => kink_hint("the flat's profile"),
+        _ => String::new(),
     };
     if dt.is_nan() || dt < MIN_TIME_STEP {
         return Err(SolverError::invalid(
