@@ -289,7 +289,9 @@ impl BandedLdlt {
     /// above `rel_tol` times its largest entry (zero is returned beyond). The passes stop once
     /// `b` consecutive entries beyond the support are all below the tolerance, which for a
     /// matrix whose inverse decays away from the diagonal changes the result by less than
-    /// `rel_tol` relative. `rel_tol` = 0 gives the full solve.
+    /// `rel_tol` relative. `rel_tol` = 0 gives the full solve. Each row's terms are
+    /// subtracted from the farthest to the nearest, as in the full solve, so that the entry
+    /// just computed enters last.
     pub fn solve_local(&self, first: usize, r: &[f64], rel_tol: f64) -> LocalVector {
         let (n, w, b) = (self.n, self.b + 1, self.b);
         let last = first + r.len(); // exclusive
@@ -301,7 +303,7 @@ impl BandedLdlt {
         while i < n {
             let row = &self.l[i * w..(i + 1) * w];
             let mut s = if i < last { r[i - first] } else { 0.0 };
-            for k in 1..=b.min(i - first) {
+            for k in (1..=b.min(i - first)).rev() {
                 s -= row[k] * y[i - k - first];
             }
             y.push(s);
@@ -326,7 +328,7 @@ impl BandedLdlt {
         for i in (first..end).rev() {
             let col = &self.lt[i * w..(i + 1) * w];
             let mut s = y[i - first] * self.dinv[i];
-            for k in 1..=b.min(end - 1 - i) {
+            for k in (1..=b.min(end - 1 - i)).rev() {
                 s -= col[k] * x[i + k - first];
             }
             x[i - first] = s;
@@ -339,7 +341,7 @@ impl BandedLdlt {
             i -= 1;
             let col = &self.lt[i * w..(i + 1) * w];
             let mut s = 0.0;
-            for k in 1..=b.min(n - 1 - i) {
+            for k in (1..=b.min(n - 1 - i)).rev() {
                 let j = i + k;
                 let xj = if j >= first { if j < end { x[j - first] } else { 0.0 } } else { below[first - 1 - j] };
                 s -= col[k] * xj;
@@ -362,40 +364,51 @@ impl BandedLdlt {
     }
 }
 
-/// Far terms Σ_{k=2..B} a[k]·v[k], in four partial sums.
-#[inline(always)]
-fn far4<const W: usize>(a: &[f64; W], v: impl Fn(usize) -> f64) -> f64 {
-    let mut acc = [0.0f64; 4];
-    for k in 2..W {
-        acc[k % 4] += a[k] * v(k);
-    }
-    (acc[0] + acc[1]) + (acc[2] + acc[3])
-}
-
 /// The interior forward rows and the whole backward pass of [`BandedLdlt::solve_in_place`]
-/// (n > B) with the bandwidth known at compile time. The far terms of each row are summed
-/// first, in partial sums; the nearest (which depends on the entry just computed) last, so
-/// the loop-carried dependency is one multiply-add per row.
+/// (n > B) with the bandwidth known at compile time. Each row's terms are subtracted from the
+/// farthest to the nearest, as in [`interior_solve_any`]; the two entries computed last are
+/// carried in registers, so that the chain from row to row (one multiply and one subtraction)
+/// does not wait for a store to be read back (reading them from memory cost some 1.6 times
+/// the time per substitution).
 fn interior_solve<const B: usize, const W: usize>(f: &BandedLdlt, x: &mut [f64]) {
     let n = f.n;
+    let (mut y2, mut y1) = (if B >= 2 { x[B - 2] } else { 0.0 }, x[B - 1]);
     for i in B..n {
         let row: &[f64; W] = f.l[i * W..(i + 1) * W].try_into().expect("row width");
         let xs: &[f64; B] = x[i - B..i].try_into().expect("window");
-        let s = x[i] - far4(row, |k| xs[B - k]);
-        x[i] = s - row[1] * xs[B - 1];
+        let mut s = x[i];
+        for k in (3..W).rev() {
+            s -= row[k] * xs[B - k];
+        }
+        if B >= 2 {
+            s -= row[2] * y2;
+        }
+        s -= row[1] * y1;
+        x[i] = s;
+        (y2, y1) = (y1, s);
     }
     let tail = n - B;
     f.back_short_rows(x, tail);
+    let (mut y2, mut y1) = (if B >= 2 { x[tail + 1] } else { 0.0 }, x[tail]);
     for i in (0..tail).rev() {
         let col: &[f64; W] = f.lt[i * W..(i + 1) * W].try_into().expect("row width");
         let (head, rest) = x.split_at_mut(i + 1);
         let xs: &[f64; B] = rest[..B].try_into().expect("window");
-        let s = head[i] * f.dinv[i] - far4(col, |k| xs[k - 1]);
-        head[i] = s - col[1] * xs[0];
+        let mut s = head[i] * f.dinv[i];
+        for k in (3..W).rev() {
+            s -= col[k] * xs[k - 1];
+        }
+        if B >= 2 {
+            s -= col[2] * y2;
+        }
+        s -= col[1] * y1;
+        head[i] = s;
+        (y2, y1) = (y1, s);
     }
 }
 
-/// [`interior_solve`] for a bandwidth not specialised at compile time.
+/// [`interior_solve`] for a bandwidth not specialised at compile time: the same operations in
+/// the same order.
 fn interior_solve_any(f: &BandedLdlt, x: &mut [f64]) {
     let (n, b, w) = (f.n, f.b, f.b + 1);
     for i in b..n {

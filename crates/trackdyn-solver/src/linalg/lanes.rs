@@ -466,7 +466,6 @@ impl WithSimd for LaneSolve<'_> {
                 match (b, k.nc) {
                     $(($bb, 1) => k.interior_fixed::<$bb, { $bb + 1 }, 1>(v),)*
                     $(($bb, 2) => k.interior_fixed::<$bb, { $bb + 1 }, 2>(v),)*
-                    (1..=16, _) => k.interior_partial(v),
                     _ => k.interior_any(v),
                 }
             };
@@ -493,17 +492,6 @@ impl<S: Simd> Kernel<'_, S> {
     #[inline(always)]
     fn sub_prod(&self, s: S::f64s, a: S::f64s, y: S::f64s) -> S::f64s {
         self.simd.sub_f64s(s, self.simd.mul_f64s(a, y))
-    }
-
-    /// Far terms Σ_{k=2..B} a[k]·v(k) in four partial sums, as `far4` in banded.rs.
-    #[inline(always)]
-    fn far4<const W: usize>(&self, a: &[S::f64s; W], v: impl Fn(usize) -> S::f64s) -> S::f64s {
-        let simd = self.simd;
-        let mut acc = [simd.splat_f64s(0.0); 4];
-        for k in 2..W {
-            acc[k % 4] = simd.add_f64s(acc[k % 4], simd.mul_f64s(a[k], v(k)));
-        }
-        simd.add_f64s(simd.add_f64s(acc[0], acc[1]), simd.add_f64s(acc[2], acc[3]))
     }
 
     /// The first `rows` forward rows, whose bands are cut short by the start of the matrix.
@@ -539,82 +527,61 @@ impl<S: Simd> Kernel<'_, S> {
         }
     }
 
-    /// Far terms Σ_{k=2..b} a_k·v(k) of a factor row `a` in four partial sums, as `far4` in
-    /// banded.rs does for b ≤ 16, with the bandwidth known at run time.
-    #[inline(always)]
-    fn far4_dyn(&self, a: &[f64], v: impl Fn(usize) -> S::f64s) -> S::f64s {
-        let simd = self.simd;
-        let mut acc = [simd.splat_f64s(0.0); 4];
-        for k in 2..a.len() {
-            acc[k % 4] = simd.add_f64s(acc[k % 4], simd.mul_f64s(simd.splat_f64s(a[k]), v(k)));
-        }
-        simd.add_f64s(simd.add_f64s(acc[0], acc[1]), simd.add_f64s(acc[2], acc[3]))
-    }
-
-    /// The interior forward rows and the backward pass of `interior_solve` (b ≤ 16, the far
-    /// terms in four partial sums) for any number of chunks per row, the bandwidth known at
-    /// run time: the rare shapes (more than two vectors per row) share one compiled kernel.
-    #[inline(always)]
-    fn interior_partial(&self, v: &mut [S::f64s]) {
-        let (simd, f, nc) = (self.simd, self.f, self.nc);
-        let (n, b, w) = (f.n, f.b, f.b + 1);
-        for i in b..n {
-            let row = &f.l[i * w..(i + 1) * w];
-            let near = simd.splat_f64s(row[1]);
-            for c in 0..nc {
-                let far = self.far4_dyn(row, |k| v[(i - k) * nc + c]);
-                let s = simd.sub_f64s(v[i * nc + c], far);
-                v[i * nc + c] = self.sub_prod(s, near, v[(i - 1) * nc + c]);
-            }
-        }
-        let tail = n - b;
-        self.back_short_rows(v, tail);
-        for i in (0..tail).rev() {
-            let col = &f.lt[i * w..(i + 1) * w];
-            let (near, d) = (simd.splat_f64s(col[1]), simd.splat_f64s(f.dinv[i]));
-            for c in 0..nc {
-                let far = self.far4_dyn(col, |k| v[(i + k) * nc + c]);
-                let s = simd.sub_f64s(simd.mul_f64s(v[i * nc + c], d), far);
-                v[i * nc + c] = self.sub_prod(s, near, v[(i + 1) * nc + c]);
-            }
-        }
-    }
-
-    /// [`Kernel::interior_partial`] with the bandwidth and the number of chunks per row known
-    /// at compile time: the rows a step reads are one fixed-size window (no bounds checks).
+    /// The interior forward rows and the backward pass of `interior_solve` with the bandwidth
+    /// and the number of chunks per row known at compile time: the rows a step reads are one
+    /// fixed-size window (no bounds checks), and the two entries just computed stay in
+    /// registers, as in banded.rs.
     #[inline(always)]
     fn interior_fixed<const B: usize, const W: usize, const NC: usize>(&self, v: &mut [S::f64s]) {
         let (simd, f) = (self.simd, self.f);
         let n = f.n;
+        let zero = simd.splat_f64s(0.0);
         let (rows, _) = v.as_chunks_mut::<NC>();
+        let (mut y2, mut y1) = (if B >= 2 { rows[B - 2] } else { [zero; NC] }, rows[B - 1]);
         for i in B..n {
             let l: &[f64; W] = f.l[i * W..(i + 1) * W].try_into().expect("row width");
             let a: [S::f64s; W] = std::array::from_fn(|k| simd.splat_f64s(l[k]));
             let win: &mut [[S::f64s; NC]; W] = (&mut rows[i - B..=i]).try_into().expect("window");
             for c in 0..NC {
-                let far = self.far4(&a, |k| win[B - k][c]);
-                let s = simd.sub_f64s(win[B][c], far);
-                win[B][c] = self.sub_prod(s, a[1], win[B - 1][c]);
+                let mut s = win[B][c];
+                for k in (3..W).rev() {
+                    s = self.sub_prod(s, a[k], win[B - k][c]);
+                }
+                if B >= 2 {
+                    s = self.sub_prod(s, a[2], y2[c]);
+                }
+                s = self.sub_prod(s, a[1], y1[c]);
+                win[B][c] = s;
+                (y2[c], y1[c]) = (y1[c], s);
             }
         }
         let tail = n - B;
         self.back_short_rows(v, tail);
         let (rows, _) = v.as_chunks_mut::<NC>();
+        let (mut y2, mut y1) = (if B >= 2 { rows[tail + 1] } else { [zero; NC] }, rows[tail]);
         for i in (0..tail).rev() {
             let l: &[f64; W] = f.lt[i * W..(i + 1) * W].try_into().expect("row width");
             let a: [S::f64s; W] = std::array::from_fn(|k| simd.splat_f64s(l[k]));
             let d = simd.splat_f64s(f.dinv[i]);
             let win: &mut [[S::f64s; NC]; W] = (&mut rows[i..i + W]).try_into().expect("window");
             for c in 0..NC {
-                let far = self.far4(&a, |k| win[k][c]);
-                let s = simd.sub_f64s(simd.mul_f64s(win[0][c], d), far);
-                win[0][c] = self.sub_prod(s, a[1], win[1][c]);
+                let mut s = simd.mul_f64s(win[0][c], d);
+                for k in (3..W).rev() {
+                    s = self.sub_prod(s, a[k], win[k][c]);
+                }
+                if B >= 2 {
+                    s = self.sub_prod(s, a[2], y2[c]);
+                }
+                s = self.sub_prod(s, a[1], y1[c]);
+                win[0][c] = s;
+                (y2[c], y1[c]) = (y1[c], s);
             }
         }
     }
 
-    /// The interior rows for a bandwidth above 16 (sequential sums), as
-    /// `interior_solve_any`.
+    /// The interior rows for the shapes not compiled in [`Kernel::interior_fixed`] (a
+    /// bandwidth above 16, or more than two vectors per row), as `interior_solve_any`: the
+    /// same operations in the same order, read from memory.
     #[inline(always)]
     fn interior_any(&self, v: &mut [S::f64s]) {
         let (simd, f, nc) = (self.simd, self.f, self.nc);
