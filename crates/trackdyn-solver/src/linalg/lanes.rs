@@ -359,10 +359,7 @@ impl SparseRows {
     /// # Panics
     /// If the blocks are shorter than the order or differ in lanes or level.
     pub fn mul_lanes(&self, x: &LaneBlock, y: &mut LaneBlock) {
-        assert!(y.n >= self.n, "mul_lanes: vectors shorter than the order {}", self.n);
-        let stride = y.stride;
-        y.data[..self.n * stride].fill(0.0);
-        self.mul_add_lanes(x, y);
+        self.product_lanes(x, y, true);
     }
 
     /// y += A·x for every lane; each lane bitwise equal to [`SparseRows::mul_add`].
@@ -370,10 +367,17 @@ impl SparseRows {
     /// # Panics
     /// If the blocks are shorter than the order or differ in lanes or level.
     pub fn mul_add_lanes(&self, x: &LaneBlock, y: &mut LaneBlock) {
+        self.product_lanes(x, y, false);
+    }
+
+    /// y = A·x (`clear`) or y += A·x. Clearing writes each row once, 0 + its sum (as the
+    /// scalar product adds its sum onto the cleared entry) and 0 where the row is empty,
+    /// instead of a pass that clears the block before the sums.
+    fn product_lanes(&self, x: &LaneBlock, y: &mut LaneBlock, clear: bool) {
         assert!(x.n >= self.n && y.n >= self.n, "mul_add_lanes: vectors shorter than the order {}", self.n);
         assert!(x.same_shape(y), "mul_add_lanes: blocks of different lanes or level");
         let (level, stride) = (x.level, x.stride);
-        dispatch(level, LaneMulAdd { a: self, x: &x.data, y: &mut y.data, stride });
+        dispatch(level, LaneMulAdd { a: self, x: &x.data, y: &mut y.data[..self.n * stride], stride, clear });
     }
 }
 
@@ -388,6 +392,7 @@ struct LaneMulAdd<'a> {
     x: &'a [f64],
     y: &'a mut [f64],
     stride: usize,
+    clear: bool,
 }
 
 impl WithSimd for LaneMulAdd<'_> {
@@ -395,25 +400,41 @@ impl WithSimd for LaneMulAdd<'_> {
 
     #[inline(always)]
     fn with_simd<S: Simd>(self, simd: S) {
-        let LaneMulAdd { a, x, y, stride } = self;
+        let LaneMulAdd { a, x, y, stride, clear } = self;
         let (xv, _) = S::as_simd_f64s(x);
         let (yv, _) = S::as_mut_simd_f64s(y);
-        match stride / S::F64_LANES {
-            1 => mul_add_fixed::<S, 1>(simd, a, xv, yv),
-            2 => mul_add_fixed::<S, 2>(simd, a, xv, yv),
-            nc => mul_add_any(simd, a, xv, yv, nc),
+        match (stride / S::F64_LANES, clear) {
+            (1, false) => mul_add_fixed::<S, 1, false>(simd, a, xv, yv),
+            (1, true) => mul_add_fixed::<S, 1, true>(simd, a, xv, yv),
+            (2, false) => mul_add_fixed::<S, 2, false>(simd, a, xv, yv),
+            (2, true) => mul_add_fixed::<S, 2, true>(simd, a, xv, yv),
+            (nc, clear) => mul_add_any(simd, a, xv, yv, nc, clear),
         }
     }
 }
 
 /// The lane product with `NC` vectors per row, as [`SparseRows::mul_add`] per lane: each row
-/// sum starts at [`sum_start`] and adds the products left to right, then adds onto y.
+/// sum starts at [`sum_start`] and adds the products left to right, then adds onto y (onto 0
+/// with `CLEAR`, the empty rows set to 0, as [`SparseRows::mul`]).
 #[inline(always)]
-fn mul_add_fixed<S: Simd, const NC: usize>(simd: S, a: &SparseRows, x: &[S::f64s], y: &mut [S::f64s]) {
+fn mul_add_fixed<S: Simd, const NC: usize, const CLEAR: bool>(
+    simd: S,
+    a: &SparseRows,
+    x: &[S::f64s],
+    y: &mut [S::f64s],
+) {
     let (xr, _) = x.as_chunks::<NC>();
     let (yr, _) = y.as_chunks_mut::<NC>();
     let start = simd.splat_f64s(sum_start());
+    let zero = simd.splat_f64s(0.0);
+    let mut cleared = 0; // rows below this one are written
     for (r, &i) in a.rows.iter().enumerate() {
+        if CLEAR {
+            for yk in &mut yr[cleared..i] {
+                *yk = [zero; NC];
+            }
+            cleared = i + 1;
+        }
         let (p0, p1) = (a.ptr[r], a.ptr[r + 1]);
         let mut s = [start; NC];
         for (&j, &v) in a.cols[p0..p1].iter().zip(&a.vals[p0..p1]) {
@@ -424,14 +445,20 @@ fn mul_add_fixed<S: Simd, const NC: usize>(simd: S, a: &SparseRows, x: &[S::f64s
         }
         let yi = &mut yr[i];
         for c in 0..NC {
-            yi[c] = simd.add_f64s(yi[c], s[c]);
+            yi[c] = simd.add_f64s(if CLEAR { zero } else { yi[c] }, s[c]);
         }
+    }
+    if CLEAR {
+        yr[cleared..].fill([zero; NC]);
     }
 }
 
 /// [`mul_add_fixed`] for any number of vectors per row.
 #[inline(always)]
-fn mul_add_any<S: Simd>(simd: S, a: &SparseRows, x: &[S::f64s], y: &mut [S::f64s], nc: usize) {
+fn mul_add_any<S: Simd>(simd: S, a: &SparseRows, x: &[S::f64s], y: &mut [S::f64s], nc: usize, clear: bool) {
+    if clear {
+        y.fill(simd.splat_f64s(0.0));
+    }
     let start = simd.splat_f64s(sum_start());
     for (r, &i) in a.rows.iter().enumerate() {
         let (p0, p1) = (a.ptr[r], a.ptr[r + 1]);
