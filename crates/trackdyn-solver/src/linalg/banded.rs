@@ -368,8 +368,8 @@ impl BandedLdlt {
 /// (n > B) with the bandwidth known at compile time. Each row's terms are subtracted from the
 /// farthest to the nearest, as in [`interior_solve_any`]; the two entries computed last are
 /// carried in registers, so that the chain from row to row (one multiply and one subtraction)
-/// does not wait for a store to be read back (reading them from memory cost some 1.6 times
-/// the time per substitution).
+/// does not wait for a store to be read back (read from memory, they made the substitution
+/// of the report's operator take about twice as long).
 fn interior_solve<const B: usize, const W: usize>(f: &BandedLdlt, x: &mut [f64]) {
     let n = f.n;
     let (mut y2, mut y1) = (if B >= 2 { x[B - 2] } else { 0.0 }, x[B - 1]);
