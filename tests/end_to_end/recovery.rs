@@ -296,8 +296,12 @@ fn a_stop_mid_batch_checkpoints_every_finished_run_before_the_interval() {
     let mut progress = StopAfter { n: 3, seen: 0, flag };
     let sum = run_study(&s, d.path(), &o, &mut progress).unwrap();
     assert!(sum.interrupted);
-    // The three finished runs and at most the one in flight when the flag was seen.
-    assert!((3..=4).contains(&sum.ran), "{}", sum.ran);
+    // The three finished runs, and those the worker finished before it saw the flag: the
+    // flag is set on the collecting thread as it reads the third outcome, while the worker
+    // goes on (a lane pool's runs may end at one step, and on a loaded machine the worker can
+    // start the next pool before the collector has read them). Not the whole batch: the four
+    // runs that fail validation come last, after both pools.
+    assert!((3..12).contains(&sum.ran), "{}", sum.ran);
     let mut kept = 0;
     for p in parts(d.path()) {
         let mut store = Store::new();

@@ -10,8 +10,9 @@
 //! [`SparseRows::mul_lanes`] / [`SparseRows::mul_add_lanes`] to [`SparseRows::mul`] /
 //! [`SparseRows::mul_add`]: the lane kernels do, per lane, the same IEEE operations in the same
 //! order as the scalar kernels (each row's band terms subtracted from the farthest to the
-//! nearest, separate multiplies and adds, never a fused multiply-add). A run's results therefore never depend on
-//! its batch-mates, nor on the instruction set: every [`SimdLevel`] gives the same bits.
+//! nearest, separate multiplies and adds, never a fused multiply-add). A run's results
+//! therefore never depend on its batch-mates, nor on the instruction set: every [`SimdLevel`]
+//! gives the same bits.
 //!
 //! **Instruction set.** The level is detected at run time ([`SimdLevel::detect`]) and the
 //! kernels are compiled for each level through `pulp`, in safe code: AVX-512 (8 doubles per
