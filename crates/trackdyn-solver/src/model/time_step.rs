@@ -341,22 +341,23 @@ pub(crate) fn time_stepping(s: &SolverParams, track: &Track, train: &Train) -> R
         None => (grid_time_step(dt_auto).map_or(dt_auto, |g| g.0), blamed.0.as_str(), blamed.1),
         Some(dt) => (check_time_step(dt, v, h, f_max)?, "solver.time_step", dt),
     };
-    let kink_hint = |held_to: &str| {
+    // The hint of a refusal caused by the rigid law's kink, formed only for a refusal.
+    let hint = || {
+        let held_to = match binding {
+            _ if s.time_step.is_some() => return String::new(),
+            Binding::Kink => "the dip",
+            Binding::FlatKink => "the flat's profile",
+            _ => return String::new(),
+        };
         format!(
             " (the rigid law holds the wheel to {held_to}, whose curvature jumps at its ends; a contact \
              spring, train.contact, smooths the jump, or set solver.time_step)"
         )
     };
-    let hint = match binding {
-        _ if s.time_step.is_some() => String::new(),
-        Binding::Kink => kink_hint("the dip"),
-        Binding::FlatKink => kink_hint("the flat's profile"),
-        _ => String::new(),
-    };
     if dt.is_nan() || dt < MIN_TIME_STEP {
         return Err(SolverError::invalid(
             path,
-            format!("gives a time step of {dt:.3e} s, shorter than the {MIN_TIME_STEP:e} s allowed{hint}"),
+            format!("gives a time step of {dt:.3e} s, shorter than the {MIN_TIME_STEP:e} s allowed{}", hint()),
             compact(value),
         ));
     }
@@ -367,7 +368,8 @@ pub(crate) fn time_stepping(s: &SolverParams, track: &Track, train: &Train) -> R
         return Err(SolverError::invalid(
             path,
             format!(
-                "gives {steps:.3e} steps of {dt:.3e} s for {t_end:.3e} s of travel, more than the {MAX_STEPS} allowed{hint}"
+                "gives {steps:.3e} steps of {dt:.3e} s for {t_end:.3e} s of travel, more than the {MAX_STEPS} allowed{}",
+                hint()
             ),
             compact(value),
         ));
