@@ -375,8 +375,9 @@ impl SparseRows {
     /// scalar product adds its sum onto the cleared entry) and 0 where the row is empty,
     /// instead of a pass that clears the block before the sums.
     fn product_lanes(&self, x: &LaneBlock, y: &mut LaneBlock, clear: bool) {
-        assert!(x.n >= self.n && y.n >= self.n, "mul_add_lanes: vectors shorter than the order {}", self.n);
-        assert!(x.same_shape(y), "mul_add_lanes: blocks of different lanes or level");
+        let name = if clear { "mul_lanes" } else { "mul_add_lanes" };
+        assert!(x.n >= self.n && y.n >= self.n, "{name}: vectors shorter than the order {}", self.n);
+        assert!(x.same_shape(y), "{name}: blocks of different lanes or level");
         let (level, stride) = (x.level, x.stride);
         dispatch(level, LaneMulAdd { a: self, x: &x.data, y: &mut y.data[..self.n * stride], stride, clear });
     }
