@@ -79,20 +79,27 @@ impl SymBanded {
     /// track without pad or foundation damping lives in the end elements alone.
     pub fn to_sparse(&self) -> SparseRows {
         let (n, b) = (self.n, self.b);
-        let mut sp = SparseRows { n, rows: vec![], ptr: vec![0], cols: vec![], vals: vec![] };
+        let mut sp = SparseRows { n, classes: vec![], empty: vec![] };
+        let mut row: Vec<(usize, f64)> = Vec::with_capacity(2 * b + 1);
         for i in 0..n {
-            for j in i.saturating_sub(b)..(i + b + 1).min(n) {
-                let v = self.get(i, j);
-                if v != 0.0 {
-                    sp.cols.push(j);
-                    sp.vals.push(v);
+            row.clear();
+            row.extend((i.saturating_sub(b)..(i + b + 1).min(n)).map(|j| (j, self.get(i, j))).filter(|e| e.1 != 0.0));
+            if row.is_empty() {
+                sp.empty.push(i);
+                continue;
+            }
+            let class = match sp.classes.iter().position(|c| c.len == row.len()) {
+                Some(k) => &mut sp.classes[k],
+                None => {
+                    sp.classes.push(RowClass { len: row.len(), rows: vec![], cols: vec![], vals: vec![] });
+                    sp.classes.last_mut().expect("just pushed")
                 }
-            }
-            if sp.cols.len() > sp.ptr[sp.ptr.len() - 1] {
-                sp.rows.push(i);
-                sp.ptr.push(sp.cols.len());
-            }
+            };
+            class.rows.push(i);
+            class.cols.extend(row.iter().map(|e| e.0));
+            class.vals.extend(row.iter().map(|e| e.1));
         }
+        sp.classes.sort_by_key(|c| c.len);
         sp
     }
 
@@ -167,13 +174,27 @@ impl SymBanded {
     }
 }
 
-/// A square matrix of order `n` stored by its nonempty rows (compressed rows): row
-/// `rows[r]` holds the entries `vals[ptr[r]..ptr[r + 1]]` in the columns `cols[..]`, ascending.
+/// A square matrix of order `n` stored by its nonempty rows, grouped by their number of
+/// entries: the rows of a [`RowClass`] hold `len` entries each, in ascending columns. A row's
+/// product is its entries' products summed left to right from −0.0 (as `Iterator::sum`), and the
+/// rows are independent, so the order of the classes changes no bit of a product. Rows of one
+/// length let the lane kernels take two rows at a time with no branch on a row's length (the
+/// report track's mass matrix has 72 rows of 4 entries, 944 of 5 and 1196 of 6).
 #[derive(Debug, Clone, PartialEq)]
 pub struct SparseRows {
     pub(crate) n: usize,
+    /// The nonempty rows, by length, shortest first.
+    pub(crate) classes: Vec<RowClass>,
+    /// The rows without entries, ascending.
+    pub(crate) empty: Vec<usize>,
+}
+
+/// The rows of a [`SparseRows`] with `len` entries each: row `rows[k]` holds the entries
+/// `vals[k·len..(k + 1)·len]` in the columns `cols[..]`, ascending.
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) struct RowClass {
+    pub(crate) len: usize,
     pub(crate) rows: Vec<usize>,
-    pub(crate) ptr: Vec<usize>,
     pub(crate) cols: Vec<usize>,
     pub(crate) vals: Vec<f64>,
 }
@@ -181,7 +202,15 @@ pub struct SparseRows {
 impl SparseRows {
     /// Stored (nonzero) entries.
     pub fn nnz(&self) -> usize {
-        self.vals.len()
+        self.classes.iter().map(|c| c.vals.len()).sum()
+    }
+
+    /// The columns that hold an entry in some row, ascending.
+    pub fn columns(&self) -> Vec<usize> {
+        let mut cols: Vec<usize> = self.classes.iter().flat_map(|c| c.cols.iter().copied()).collect();
+        cols.sort_unstable();
+        cols.dedup();
+        cols
     }
 
     /// y = A·x (overwrites y).
@@ -200,10 +229,12 @@ impl SparseRows {
     /// If `x` or `y` is shorter than the order.
     pub fn mul_add(&self, x: &[f64], y: &mut [f64]) {
         assert!(x.len() >= self.n && y.len() >= self.n, "mul_add: vectors shorter than the order {}", self.n);
-        for (r, &i) in self.rows.iter().enumerate() {
-            let (p0, p1) = (self.ptr[r], self.ptr[r + 1]);
-            let s: f64 = self.cols[p0..p1].iter().zip(&self.vals[p0..p1]).map(|(&j, &a)| a * x[j]).sum();
-            y[i] += s;
+        for c in &self.classes {
+            let entries = c.cols.chunks_exact(c.len).zip(c.vals.chunks_exact(c.len));
+            for (&i, (cols, vals)) in c.rows.iter().zip(entries) {
+                let s: f64 = cols.iter().zip(vals).map(|(&j, &a)| a * x[j]).sum();
+                y[i] += s;
+            }
         }
     }
 }

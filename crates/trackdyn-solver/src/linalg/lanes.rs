@@ -22,7 +22,7 @@
 //! automatic time step is rounded onto a grid so that nearby runs do
 //! ([`crate::model::time_step::grid_time_step`]).
 
-use crate::linalg::banded::{BandedLdlt, SparseRows};
+use crate::linalg::banded::{BandedLdlt, RowClass, SparseRows};
 use pulp::{Simd, WithSimd};
 
 /// An instruction-set level of the lane kernels.
@@ -405,71 +405,115 @@ impl WithSimd for LaneMulAdd<'_> {
         let LaneMulAdd { a, x, y, stride, clear } = self;
         let (xv, _) = S::as_simd_f64s(x);
         let (yv, _) = S::as_mut_simd_f64s(y);
-        match (stride / S::F64_LANES, clear) {
-            (1, false) => mul_add_fixed::<S, 1, false>(simd, a, xv, yv),
-            (1, true) => mul_add_fixed::<S, 1, true>(simd, a, xv, yv),
-            (2, false) => mul_add_fixed::<S, 2, false>(simd, a, xv, yv),
-            (2, true) => mul_add_fixed::<S, 2, true>(simd, a, xv, yv),
-            (nc, clear) => mul_add_any(simd, a, xv, yv, nc, clear),
+        let nc = stride / S::F64_LANES;
+        if clear {
+            let zero = simd.splat_f64s(0.0);
+            for &i in &a.empty {
+                yv[i * nc..(i + 1) * nc].fill(zero);
+            }
+        }
+        for class in &a.classes {
+            match (nc, clear) {
+                (1, false) => class_rows::<S, 1, false>(simd, class, xv, yv),
+                (1, true) => class_rows::<S, 1, true>(simd, class, xv, yv),
+                (2, false) => class_rows::<S, 2, false>(simd, class, xv, yv),
+                (2, true) => class_rows::<S, 2, true>(simd, class, xv, yv),
+                (nc, clear) => class_any(simd, class, xv, yv, nc, clear),
+            }
         }
     }
 }
 
-/// The lane product with `NC` vectors per row, as [`SparseRows::mul_add`] per lane: each row
-/// sum starts at [`sum_start`] and adds the products left to right, then adds onto y (onto 0
-/// with `CLEAR`, the empty rows set to 0, as [`SparseRows::mul`]).
+/// The rows of one class with `NC` vectors per row, at a row length fixed at compile time
+/// where it is a short one (the report track's rows of M hold 4 to 6 entries, of K 4 to 7).
 #[inline(always)]
-fn mul_add_fixed<S: Simd, const NC: usize, const CLEAR: bool>(
+fn class_rows<S: Simd, const NC: usize, const CLEAR: bool>(simd: S, c: &RowClass, x: &[S::f64s], y: &mut [S::f64s]) {
+    match c.len {
+        1 => rows_fixed::<S, 1, NC, CLEAR>(simd, c, x, y),
+        2 => rows_fixed::<S, 2, NC, CLEAR>(simd, c, x, y),
+        3 => rows_fixed::<S, 3, NC, CLEAR>(simd, c, x, y),
+        4 => rows_fixed::<S, 4, NC, CLEAR>(simd, c, x, y),
+        5 => rows_fixed::<S, 5, NC, CLEAR>(simd, c, x, y),
+        6 => rows_fixed::<S, 6, NC, CLEAR>(simd, c, x, y),
+        7 => rows_fixed::<S, 7, NC, CLEAR>(simd, c, x, y),
+        8 => rows_fixed::<S, 8, NC, CLEAR>(simd, c, x, y),
+        _ => class_any(simd, c, x, y, NC, CLEAR),
+    }
+}
+
+/// The lane product over the rows of `L` entries, as [`SparseRows::mul_add`] per lane: each
+/// row sum starts at [`sum_start`] and adds the products left to right, then adds onto y (onto
+/// 0 with `CLEAR`, as [`SparseRows::mul`]). The rows go two at a time, with no branch on a
+/// row's length: their chains of additions are independent (four at a time measured no
+/// faster). No closures here: a closure is not compiled for the SIMD level of the function
+/// around it (one made the AVX2 product 25 times slower).
+#[inline(always)]
+fn rows_fixed<S: Simd, const L: usize, const NC: usize, const CLEAR: bool>(
     simd: S,
-    a: &SparseRows,
+    c: &RowClass,
     x: &[S::f64s],
     y: &mut [S::f64s],
 ) {
     let (xr, _) = x.as_chunks::<NC>();
     let (yr, _) = y.as_chunks_mut::<NC>();
-    let start = simd.splat_f64s(sum_start());
-    let zero = simd.splat_f64s(0.0);
-    let mut cleared = 0; // rows below this one are written
-    for (r, &i) in a.rows.iter().enumerate() {
-        if CLEAR {
-            for yk in &mut yr[cleared..i] {
-                *yk = [zero; NC];
-            }
-            cleared = i + 1;
-        }
-        let (p0, p1) = (a.ptr[r], a.ptr[r + 1]);
-        let mut s = [start; NC];
-        for (&j, &v) in a.cols[p0..p1].iter().zip(&a.vals[p0..p1]) {
-            let (av, xj) = (simd.splat_f64s(v), &xr[j]);
-            for c in 0..NC {
-                s[c] = simd.add_f64s(s[c], simd.mul_f64s(av, xj[c]));
-            }
-        }
-        let yi = &mut yr[i];
-        for c in 0..NC {
-            yi[c] = simd.add_f64s(if CLEAR { zero } else { yi[c] }, s[c]);
-        }
+    let (cols, _) = c.cols.as_chunks::<L>();
+    let (vals, _) = c.vals.as_chunks::<L>();
+    let pairs = c.rows.len() / 2;
+    for p in 0..pairs {
+        let (r0, r1) = (2 * p, 2 * p + 1);
+        let s0 = row_sum::<S, L, NC>(simd, &cols[r0], &vals[r0], xr);
+        let s1 = row_sum::<S, L, NC>(simd, &cols[r1], &vals[r1], xr);
+        put_row::<S, NC, CLEAR>(simd, &mut yr[c.rows[r0]], s0);
+        put_row::<S, NC, CLEAR>(simd, &mut yr[c.rows[r1]], s1);
     }
-    if CLEAR {
-        yr[cleared..].fill([zero; NC]);
+    if c.rows.len() % 2 == 1 {
+        let r = c.rows.len() - 1;
+        let s = row_sum::<S, L, NC>(simd, &cols[r], &vals[r], xr);
+        put_row::<S, NC, CLEAR>(simd, &mut yr[c.rows[r]], s);
     }
 }
 
-/// [`mul_add_fixed`] for any number of vectors per row.
+/// One row's sums of [`rows_fixed`], from [`sum_start`], left to right.
 #[inline(always)]
-fn mul_add_any<S: Simd>(simd: S, a: &SparseRows, x: &[S::f64s], y: &mut [S::f64s], nc: usize, clear: bool) {
-    if clear {
-        y.fill(simd.splat_f64s(0.0));
+fn row_sum<S: Simd, const L: usize, const NC: usize>(
+    simd: S,
+    cols: &[usize; L],
+    vals: &[f64; L],
+    xr: &[[S::f64s; NC]],
+) -> [S::f64s; NC] {
+    let mut s = [simd.splat_f64s(sum_start()); NC];
+    for t in 0..L {
+        let (av, xj) = (simd.splat_f64s(vals[t]), &xr[cols[t]]);
+        for k in 0..NC {
+            s[k] = simd.add_f64s(s[k], simd.mul_f64s(av, xj[k]));
+        }
     }
+    s
+}
+
+/// A row's sums `s` added onto its entry of y (onto 0 with `CLEAR`).
+#[inline(always)]
+fn put_row<S: Simd, const NC: usize, const CLEAR: bool>(simd: S, yi: &mut [S::f64s; NC], s: [S::f64s; NC]) {
+    let zero = simd.splat_f64s(0.0);
+    for k in 0..NC {
+        yi[k] = simd.add_f64s(if CLEAR { zero } else { yi[k] }, s[k]);
+    }
+}
+
+/// [`rows_fixed`] for any row length and any number of vectors per row.
+#[inline(always)]
+fn class_any<S: Simd>(simd: S, c: &RowClass, x: &[S::f64s], y: &mut [S::f64s], nc: usize, clear: bool) {
     let start = simd.splat_f64s(sum_start());
-    for (r, &i) in a.rows.iter().enumerate() {
-        let (p0, p1) = (a.ptr[r], a.ptr[r + 1]);
-        for c in 0..nc {
+    let zero = simd.splat_f64s(0.0);
+    let entries = c.cols.chunks_exact(c.len).zip(c.vals.chunks_exact(c.len));
+    for (&i, (cols, vals)) in c.rows.iter().zip(entries) {
+        for k in 0..nc {
             let mut s = start;
-            for (&j, &v) in a.cols[p0..p1].iter().zip(&a.vals[p0..p1]) {
-                s = simd.add_f64s(s, simd.mul_f64s(simd.splat_f64s(v), x[j * nc + c]));
+            for (&j, &v) in cols.iter().zip(vals) {
+                s = simd.add_f64s(s, simd.mul_f64s(simd.splat_f64s(v), x[j * nc + k]));
             }
-            y[i * nc + c] = simd.add_f64s(y[i * nc + c], s);
+            let yi = &mut y[i * nc + k];
+            *yi = simd.add_f64s(if clear { zero } else { *yi }, s);
         }
     }
 }

@@ -300,9 +300,7 @@ struct Shared<'a> {
 impl<'a> Shared<'a> {
     fn new(model: &Model, fac: &'a BandedLdlt, simd: Option<SimdLevel>) -> Self {
         let (m, c) = (model.track.m.to_sparse(), model.track.c.to_sparse());
-        let mut c_cols = c.cols.clone();
-        c_cols.sort_unstable();
-        c_cols.dedup();
+        let c_cols = c.columns();
         let simd = simd.filter(|l| l.is_available());
         let z = || LaneBlock::zeros(0, 1);
         Shared { fac, m, c, c_cols, simd, x: z(), hv: z(), r: z() }

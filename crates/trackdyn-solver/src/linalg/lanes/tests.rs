@@ -128,9 +128,27 @@ fn lane_solve_matches_dense_solve() {
     }
 }
 
+/// y + A·x formed from the band directly, row by row: each row's nonzero entries in ascending
+/// columns, summed left to right from −0.0 (`Iterator::sum`), in the order of the rows. The
+/// products stored by row classes must give these bits whatever the order of their classes.
+fn band_product(a: &SymBanded, x: &[f64], y: &[f64]) -> Vec<f64> {
+    let (n, b) = (a.n(), a.bandwidth());
+    (0..n)
+        .map(|i| {
+            let cols = i.saturating_sub(b)..(i + b + 1).min(n);
+            let row: Vec<(usize, f64)> = cols.map(|j| (j, a.get(i, j))).filter(|e| e.1 != 0.0).collect();
+            if row.is_empty() {
+                return y[i];
+            }
+            let s: f64 = row.iter().map(|&(j, v)| v * x[j]).sum();
+            y[i] + s
+        })
+        .collect()
+}
+
 /// The lane products M·x and y + C·x are bitwise the scalar products per lane, including the
 /// signs of zero (zero rows, −0.0 entries, −0.0 in y), for matrices with an empty row and
-/// without.
+/// without; and the scalar products are bitwise the products formed from the band row by row.
 #[test]
 fn lane_products_are_bitwise_the_scalar_products() {
     let mut rng = Rng(crate::rng::SplitMix64::new(3));
@@ -141,7 +159,7 @@ fn lane_products_are_bitwise_the_scalar_products() {
             a.fix(n / 2, 0.0); // an empty row and column
         }
         let sp = a.to_sparse();
-        assert_eq!(sp.rows.len() < n, empty_row, "b={b}: the case meant");
+        assert_eq!(!sp.empty.is_empty(), empty_row, "b={b}: the case meant");
         for lanes in 1..=9 {
             let vec_with_zeros = |rng: &mut Rng| {
                 let mut v = random_vector(rng, n);
@@ -160,8 +178,10 @@ fn lane_products_are_bitwise_the_scalar_products() {
                 for l in 0..lanes {
                     let mut want = ys[l].clone();
                     sp.mul_add(&xs[l], &mut want);
+                    assert_bitwise(&want, &band_product(&a, &xs[l], &ys[l]), &format!("scalar mul_add b={b}"));
                     assert_bitwise(&y.lane(l), &want, &format!("mul_add {level:?} b={b} lanes={lanes}"));
                     sp.mul(&xs[l], &mut want);
+                    assert_bitwise(&want, &band_product(&a, &xs[l], &vec![0.0; n]), &format!("scalar mul b={b}"));
                     assert_bitwise(&z.lane(l), &want, &format!("mul {level:?} b={b} lanes={lanes}"));
                 }
             }
