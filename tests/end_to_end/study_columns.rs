@@ -224,3 +224,42 @@ fn every_result_column_of_a_study_row_equals_the_solver_result() {
         }
     }
 }
+
+/// A study whose `outputs` leave out the peaks over the window's pads and nodes does not
+/// watch them at every step, and every column it keeps is the solver's result of the run that
+/// watches everything, bit for bit.
+#[test]
+fn a_study_keeping_fewer_columns_watches_less_and_keeps_the_same_bits() {
+    let spec: StudySpec = serde_json::from_value(json!({
+        "name": "fewer", "model": base_model(),
+        "sweep": {"parameter": "train.speed", "values": SPEEDS},
+        "outputs": ["impact_factor", "rail_deflection_*", "contact_force_*", "sprung_*"]
+    }))
+    .unwrap();
+    let study = Study::from_spec(spec, &base_model()).unwrap();
+    let w = study.watch();
+    assert!(!(w.pad_force || w.slab_deflection || w.foundation_load || w.parts), "{w:?}");
+    let dir = tempfile::tempdir().unwrap();
+    let sum = run_study(&study, dir.path(), &RunOptions::default(), &mut Silent).unwrap();
+    assert_eq!((sum.ok, sum.failed), (2, 0));
+    let t = read(&sum.table);
+    let speed = t.column_by_name("train.speed").unwrap().as_any().downcast_ref::<Float64Array>().unwrap().clone();
+    let kept = |n: &str| {
+        n == "impact_factor" || ["rail_deflection_", "contact_force_", "sprung_"].iter().any(|p| n.starts_with(p))
+    };
+    for row in 0..t.num_rows() {
+        let mut v = base_model();
+        v["train"]["speed"] = json!(speed.value(row));
+        let r = simulate(&ModelParams::from_json_value(&v).unwrap().validate().unwrap()).unwrap().results;
+        let mut checked = 0;
+        for (name, _, field) in expected_columns() {
+            if kept(name) {
+                assert_cell(&t, name, row, field(&r));
+                checked += 1;
+            } else if !["steps", "dt_s"].contains(&name) {
+                assert!(t.column_by_name(name).is_none(), "{name} is not kept");
+            }
+        }
+        assert!(checked >= 10, "{checked} columns compared");
+    }
+}

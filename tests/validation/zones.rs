@@ -191,3 +191,46 @@ fn a_zone_of_the_base_values_changes_nothing() {
     assert_eq!(base.validate().unwrap().track().ndof(), zoned.validate().unwrap().track().ndof());
     assert_eq!(bits(&base), bits(&zoned));
 }
+
+/// A run that watches none of the peaks over many places (a study whose `outputs` leave them
+/// out) gives NaN for those three, no zone or sleeper results, and every other result bit for
+/// bit as the run that watches everything: the report's slab track at 37 m/s with a soft zone
+/// under the probe.
+#[test]
+fn a_run_watching_fewer_peaks_keeps_the_others_bit_for_bit() {
+    use trackdyn_solver::{RunOptions, Watch, simulate_with};
+    let text =
+        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../studies/seed-report/model.json")).unwrap();
+    let mut v: serde_json::Value = serde_json::from_str(&text).unwrap();
+    v["solver"]["time_step"] = json!(2.0e-4);
+    v["track"]["zones"] = json!([{"from": 38.375, "to": 43.175, "pads": {"stiffness": 6.0e7}}]);
+    let m = ModelParams::from_json_value(&v).unwrap().validate().unwrap();
+    let all = simulate_with(&m, RunOptions::default()).unwrap().results;
+    let none = Watch { pad_force: false, slab_deflection: false, foundation_load: false, parts: false };
+    let few = simulate_with(&m, RunOptions { watch: none, ..RunOptions::default() }).unwrap().results;
+    assert_eq!(all.zones.len(), 1, "the zone is watched when asked for");
+    assert!(all.pad_force_max_n > 0.0 && all.slab_deflection_max_m > 0.0 && all.foundation_load_max_n_m > 0.0);
+    assert!(few.zones.is_empty() && few.sleepers.is_none());
+    let dropped = ["pad_force_max_n", "slab_deflection_max_m", "foundation_load_max_n_m"];
+    let (a, f) = (all.columns(), few.columns());
+    assert_eq!(a.len(), f.len());
+    for (ca, cf) in a.iter().zip(&f) {
+        let bits = |v: &trackdyn_solver::Value| match v {
+            trackdyn_solver::Value::F64(x) => x.to_bits(),
+            trackdyn_solver::Value::U64(n) => *n,
+            trackdyn_solver::Value::Bool(b) => u64::from(*b),
+        };
+        if ca.name == "wall_time_s" {
+            continue;
+        }
+        if dropped.contains(&ca.name) {
+            assert!(matches!(cf.value, trackdyn_solver::Value::F64(x) if x.is_nan()), "{} not watched: NaN", ca.name);
+        } else {
+            assert_eq!(bits(&ca.value), bits(&cf.value), "{}", ca.name);
+        }
+    }
+    let extra = |r: &trackdyn_solver::Results| -> Vec<(String, u64)> {
+        r.extra_columns().into_iter().filter(|c| !c.0.starts_with("zone_")).map(|(n, _, x)| (n, x.to_bits())).collect()
+    };
+    assert_eq!(extra(&all), extra(&few), "the wheels' and vehicles' columns");
+}

@@ -16,7 +16,7 @@ fn build(v: &Value) -> Model {
 fn wall(m: &Model, path: SolvePath, steps: usize) -> f64 {
     let m = m.with_steps_at_most(steps);
     let t0 = Instant::now();
-    simulate_with(&m, RunOptions { history: false, path }).expect("run");
+    simulate_with(&m, RunOptions { history: false, path, ..Default::default() }).expect("run");
     t0.elapsed().as_secs_f64()
 }
 

@@ -66,5 +66,6 @@ pub use model::time_step::{MAX_STEPS, MIN_TIME_STEP};
 pub use model::{Model, Output, Solver};
 pub use params::ModelParams;
 pub use run::batch::{PoolOptions, lane_width, run_group, run_group_with, run_pool};
+pub use run::envelope::Watch;
 pub use run::results::{Column, Results, SleeperResult, Value, VehicleResult, WheelResult, ZoneResult};
 pub use run::simulate::{Outcome, RunOptions, SolvePath, simulate, simulate_with, simulate_with_history};

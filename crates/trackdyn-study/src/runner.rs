@@ -31,7 +31,7 @@ use std::time::{Duration, Instant};
 use rayon::prelude::*;
 use trackdyn_solver::linalg::lanes::SimdLevel;
 use trackdyn_solver::run::batch::{self, OperatorKey, PoolOptions};
-use trackdyn_solver::{Model, Outcome, Results, SolverError, simulate};
+use trackdyn_solver::{Model, Outcome, Results, SolverError, Watch, simulate_with};
 
 use crate::outdir::{DirError, OutDir, part_metadata, table_metadata};
 use crate::run::Run;
@@ -185,12 +185,14 @@ fn panic_message(p: Box<dyn std::any::Any + Send>) -> String {
     format!("panic: {msg}")
 }
 
-/// Run one run: validate its model, simulate, catch any panic.
-pub fn execute(run: &Run) -> (Result<Results, String>, f64) {
+/// Run one run: validate its model, simulate watching what `watch` asks for
+/// ([`crate::sweep::Study::watch`]), catch any panic.
+pub fn execute(run: &Run, watch: Watch) -> (Result<Results, String>, f64) {
     let t0 = Instant::now();
     let r = std::panic::catch_unwind(AssertUnwindSafe(|| {
         let model = run.params.validate().map_err(|e| e.to_string())?;
-        simulate(&model).map(|o| o.results).map_err(|e| e.to_string())
+        let opts = trackdyn_solver::RunOptions { watch, ..Default::default() };
+        simulate_with(&model, opts).map(|o| o.results).map_err(|e| e.to_string())
     }))
     .unwrap_or_else(|p| Err(panic_message(p)));
     (r, t0.elapsed().as_secs_f64())
@@ -314,7 +316,7 @@ fn work(
             match queues.take() {
                 None => break,
                 Some(Task::Alone(k)) => {
-                    let (r, wall) = execute(&study.runs[pending[k]]);
+                    let (r, wall) = execute(&study.runs[pending[k]], pool_opts.watch);
                     let _ = tx.send((pending[k], r, wall));
                 }
                 Some(Task::Serve(q)) => {
@@ -356,7 +358,7 @@ impl Feed<'_> {
             }
             let unfinished: Vec<usize> = self.in_flight.borrow_mut().drain().map(|(k, _)| k).collect();
             for k in unfinished {
-                let (r, wall) = execute(&self.study.runs[self.pending[k]]);
+                let (r, wall) = execute(&self.study.runs[self.pending[k]], opts.watch);
                 let _ = self.tx.send((self.pending[k], r, wall));
             }
         }
@@ -480,7 +482,7 @@ pub fn run_study(
     let halt = || abort.load(Ordering::Relaxed) || opts.stop.as_ref().is_some_and(|s| s.load(Ordering::Relaxed));
     let collected = std::thread::scope(|scope| {
         let (pending, abort, pool, halt) = (&pending, &abort, &pool, &halt);
-        let pool_opts = PoolOptions { width: opts.lane_width(), history: false, simd: opts.simd };
+        let pool_opts = PoolOptions { width: opts.lane_width(), history: false, simd: opts.simd, watch: study.watch() };
         scope.spawn(move || work(study, (pending, entries), pool_opts, pool, halt, tx));
         collect(study, &out, &mut store, opts, &mut tracker, abort, rx)
     });

@@ -8,7 +8,7 @@ use std::collections::HashMap;
 use std::path::Path;
 
 use serde_json::Value;
-use trackdyn_solver::ModelParams;
+use trackdyn_solver::{ModelParams, Watch};
 
 use crate::decimal::{clean, num};
 use crate::error::{StudyError, invalid};
@@ -449,6 +449,31 @@ pub fn matches(pattern: &str, name: &str) -> bool {
     true
 }
 
+impl Study {
+    /// What the runs' envelopes watch at every step: the peaks over many places that the
+    /// table keeps (`outputs`) or refinement reads; all of them without an `outputs` list.
+    pub fn watch(&self) -> Watch {
+        let Some(outputs) = &self.spec.outputs else { return Watch::ALL };
+        let refined: &[String] = self.spec.refine.as_ref().map_or(&[], |r| &r.columns);
+        Watch::for_columns(|name| {
+            if name == "zone_" {
+                outputs.iter().chain(refined).any(|p| may_match_prefix(p, name))
+            } else {
+                refined.iter().any(|c| c == name) || outputs.iter().any(|p| matches(p, name))
+            }
+        })
+    }
+}
+
+/// Whether `pattern` (`*` matches any characters) can match some name that begins with
+/// `prefix`.
+fn may_match_prefix(pattern: &str, prefix: &str) -> bool {
+    match pattern.split_once('*') {
+        None => pattern.starts_with(prefix),
+        Some((lit, _)) => lit.starts_with(prefix) || prefix.starts_with(lit),
+    }
+}
+
 fn check_outputs(outputs: &[String]) -> Result<(), StudyError> {
     let known = trackdyn_solver::Results::column_names();
     for (i, o) in outputs.iter().enumerate() {
@@ -556,6 +581,38 @@ mod tests {
         assert!(!matches("wheel_*.contact_force_max_n", "wheel_1.contact_force_min_n"));
         assert!(matches("impact_factor", "impact_factor"));
         assert!(!matches("impact", "impact_factor"));
+    }
+
+    /// The peaks a study watches follow its `outputs` (patterns included) and the columns its
+    /// refinement reads; without `outputs`, everything.
+    #[test]
+    fn watch_follows_outputs_and_refine() {
+        let watch = |outputs: Option<&[&str]>, refined: &[&str]| {
+            let mut s = study(range(10.0, 30.0, 10.0)).unwrap();
+            s.spec.outputs = outputs.map(|o| o.iter().map(|p| p.to_string()).collect());
+            if !refined.is_empty() {
+                s.spec.refine = Some(crate::spec::RefineSpec {
+                    parameter: "train.speed".into(),
+                    columns: refined.iter().map(|c| c.to_string()).collect(),
+                    extrema: Default::default(),
+                    tolerance: 1.0,
+                    max_runs: 1,
+                    top: None,
+                });
+            }
+            let w = s.watch();
+            [w.pad_force, w.slab_deflection, w.foundation_load, w.parts]
+        };
+        assert_eq!(watch(None, &[]), [true; 4]);
+        assert_eq!(watch(Some(&["impact_factor", "contact_force_*"]), &[]), [false; 4]);
+        assert_eq!(watch(Some(&["impact_factor"]), &["pad_force_max_n"]), [true, false, false, false]);
+        assert_eq!(watch(Some(&["*_max_m"]), &[]), [false, true, false, true]);
+        assert_eq!(watch(Some(&["foundation_load_max_n_m"]), &[]), [false, false, true, false]);
+        assert_eq!(watch(Some(&["zone_*"]), &[]), [false, false, false, true]);
+        assert_eq!(watch(Some(&["zo*"]), &[]), [false, false, false, true]);
+        assert_eq!(watch(Some(&["ballast_force_max_n"]), &[]), [false, false, false, true]);
+        assert_eq!(watch(Some(&["*"]), &[]), [true; 4]);
+        assert_eq!(watch(Some(&["wheel_*"]), &[]), [false; 4]);
     }
 
     /// Sizes of a grid of zips: each zip has `k` parameters of length `len`.

@@ -35,7 +35,7 @@ use crate::error::SolverError;
 use crate::linalg::banded::{BandedLdlt, SparseRows, SymBanded};
 use crate::linalg::lanes::{LaneBlock, SimdLevel};
 use crate::model::Model;
-use crate::run::envelope::Envelope;
+use crate::run::envelope::{Envelope, Watch};
 use crate::run::observe::{HistoryRecorder, Observer};
 use crate::run::simulate::{Loop, Outcome, RunOptions, SolvePath, simulate_with};
 use crate::run::view::StepView;
@@ -105,12 +105,20 @@ pub struct PoolOptions {
     /// the narrowest level that holds the runs in flight ([`SimdLevel::for_lanes`]). Every
     /// level gives the same bits; the choice is for speed and for tests.
     pub simd: Option<SimdLevel>,
+    /// Which peaks over many places the runs' envelopes watch.
+    pub watch: Watch,
 }
 
 impl PoolOptions {
-    /// `width` slots, no histories, the SIMD level chosen for the runs in flight.
+    /// `width` slots, no histories, the SIMD level chosen for the runs in flight, every peak
+    /// watched.
     pub fn new(width: usize) -> Self {
-        PoolOptions { width, history: false, simd: None }
+        PoolOptions { width, history: false, simd: None, watch: Watch::ALL }
+    }
+
+    /// The options of a run alone that matches the pool's runs.
+    fn alone(&self) -> RunOptions {
+        RunOptions { history: self.history, path: SolvePath::Fast, watch: self.watch }
     }
 }
 
@@ -137,12 +145,12 @@ pub fn run_group_with(
         }
         return;
     }
-    let history = options.history;
+    let (history, watch) = (options.history, options.watch);
     let mut left: Vec<usize> = (0..models.len()).collect();
     while let Some(&first) = left.first() {
         let (class, rest): (Vec<usize>, Vec<usize>) =
             left.iter().partition(|&&i| same_operator(models[first], models[i]));
-        let opts = PoolOptions { width: class.len(), history, simd: None };
+        let opts = PoolOptions { width: class.len(), history, simd: None, watch };
         let mut members = class.iter().map(|&i| (i, models[i]));
         run_pool(opts, || members.next(), &mut done);
         left = rest;
@@ -167,9 +175,9 @@ pub fn run_pool<M: Borrow<Model>>(
     let fac = match op.int.effective_matrix(&op.k, &op.m, &op.c).ldlt() {
         Ok(f) => f,
         Err(_) => {
-            done(index, alone(first.borrow(), opts.history));
+            done(index, simulate_with(first.borrow(), opts.alone()));
             while let Some((index, model)) = next() {
-                done(index, alone(model.borrow(), opts.history));
+                done(index, simulate_with(model.borrow(), opts.alone()));
             }
             return;
         }
@@ -179,11 +187,6 @@ pub fn run_pool<M: Borrow<Model>>(
         Pool { opts: PoolOptions { width: opts.width.max(1), ..opts }, op, fac: &fac, shared, lanes: Vec::new() };
     pool.admit(index, first, &mut done);
     pool.run(&mut next, &mut done);
-}
-
-/// A run alone on the fast path.
-fn alone(model: &Model, history: bool) -> Result<Outcome, SolverError> {
-    simulate_with(model, RunOptions { history, path: SolvePath::Fast })
 }
 
 /// What fixes a pool's operator (as [`same_operator`] compares it), and its integrator.
@@ -222,8 +225,9 @@ struct Observers {
 }
 
 impl Observers {
-    fn new(model: &Model, history: bool) -> Self {
-        Observers { env: Envelope::new(model), rec: history.then(|| HistoryRecorder::new(model)) }
+    fn new(model: &Model, opts: &PoolOptions) -> Self {
+        let rec = opts.history.then(|| HistoryRecorder::new(model));
+        Observers { env: Envelope::watching(model, opts.watch), rec }
     }
 
     fn outcome(self, model: &Model) -> Outcome {
@@ -356,10 +360,10 @@ impl<'f, M: Borrow<Model>> Pool<'f, M> {
     /// report it: failed at its start, or run alone when its operator is not the pool's.
     fn admit(&mut self, index: usize, model: M, done: &mut impl FnMut(usize, Result<Outcome, SolverError>)) {
         if !self.op.matches(model.borrow()) {
-            done(index, alone(model.borrow(), self.opts.history));
+            done(index, simulate_with(model.borrow(), self.opts.alone()));
             return;
         }
-        let mut obs = Observers::new(model.borrow(), self.opts.history);
+        let mut obs = Observers::new(model.borrow(), &self.opts);
         let ndof = model.borrow().track.ndof;
         match Loop::start(model, self.op.int, &mut [&mut obs], SolvePath::Fast) {
             Ok(lp) => {

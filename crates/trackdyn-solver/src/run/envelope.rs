@@ -40,6 +40,46 @@ impl Extremes {
     }
 }
 
+/// Which of the envelope's peaks over many places a run watches at every step (each is a
+/// pass over the window's pads or nodes, or over the zones'). A result not watched is NaN
+/// (absent for the zones and sleepers); the rest are the same, bit for bit. A study watches
+/// what its `outputs` keep and its refinement reads ([`Watch::for_columns`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Watch {
+    /// `pad_force_max_n`: every pad in the window.
+    pub pad_force: bool,
+    /// `slab_deflection_max_m`: every slab node in the window.
+    pub slab_deflection: bool,
+    /// `foundation_load_max_n_m`: every foundation node in the window.
+    pub foundation_load: bool,
+    /// The zones' columns (`zone_{i}.…`) and the sleepers' (`sleeper_displacement_max_m`,
+    /// `ballast_force_max_n`).
+    pub parts: bool,
+}
+
+impl Watch {
+    /// Every result.
+    pub const ALL: Watch = Watch { pad_force: true, slab_deflection: true, foundation_load: true, parts: true };
+
+    /// What the result columns for which `needed(name)` holds need: the three peaks of the
+    /// window by their columns, and the zones and sleepers when `needed` holds for one of the
+    /// sleepers' columns or for `"zone_"`, which stands for any zone column.
+    pub fn for_columns(needed: impl Fn(&str) -> bool) -> Watch {
+        Watch {
+            pad_force: needed("pad_force_max_n"),
+            slab_deflection: needed("slab_deflection_max_m"),
+            foundation_load: needed("foundation_load_max_n_m"),
+            parts: needed("sleeper_displacement_max_m") || needed("ballast_force_max_n") || needed("zone_"),
+        }
+    }
+}
+
+impl Default for Watch {
+    fn default() -> Self {
+        Watch::ALL
+    }
+}
+
 /// A pad in the evaluation window: its rail DOF, the slab DOFs under it with their weights,
 /// and its (stiffness \[N/m\], damping \[N·s/m\]).
 type WindowPad = (usize, Vec<(usize, f64)>, (f64, f64));
@@ -125,6 +165,25 @@ struct BounceDof {
 }
 
 impl Envelope {
+    /// An envelope for `model` that watches what `watch` asks for (the places of a peak not
+    /// watched are dropped, so its pass costs nothing and its result is NaN).
+    pub fn watching(model: &Model, watch: Watch) -> Self {
+        let mut env = Envelope::new(model);
+        if !watch.pad_force {
+            env.pads.clear();
+        }
+        if !watch.slab_deflection {
+            env.slab_nodes.clear();
+        }
+        if !watch.foundation_load {
+            env.found_nodes.clear();
+        }
+        if !watch.parts {
+            env.parts = ZoneEnvelope::default();
+        }
+        env
+    }
+
     /// An envelope for `model`.
     pub fn new(model: &Model) -> Self {
         let tr = &model.track;

@@ -15,7 +15,7 @@ use crate::linalg::banded::{BandedLdlt, SparseRows};
 use crate::model::Model;
 use crate::model::irregularity::Sample;
 use crate::model::track::RailPoint;
-use crate::run::envelope::Envelope;
+use crate::run::envelope::{Envelope, Watch};
 use crate::run::observe::{HistoryRecorder, Observer};
 use crate::run::results::Results;
 use crate::run::view::StepView;
@@ -63,11 +63,13 @@ pub struct RunOptions {
     pub history: bool,
     /// How each step's coupled system is solved.
     pub path: SolvePath,
+    /// Which peaks over many places the envelope watches (all by default).
+    pub watch: Watch,
 }
 
 impl RunOptions {
     /// Peak results and time histories, on the fast path.
-    pub const WITH_HISTORY: RunOptions = RunOptions { history: true, path: SolvePath::Fast };
+    pub const WITH_HISTORY: RunOptions = RunOptions { history: true, path: SolvePath::Fast, watch: Watch::ALL };
 }
 
 /// Run the model on the fast path: its peak results (no time histories).
@@ -82,7 +84,7 @@ pub fn simulate_with_history(model: &Model) -> Result<Outcome, SolverError> {
 
 /// Run the model as `options` say.
 pub fn simulate_with(model: &Model, options: RunOptions) -> Result<Outcome, SolverError> {
-    let mut env = Envelope::new(model);
+    let mut env = Envelope::watching(model, options.watch);
     let mut rec = options.history.then(|| HistoryRecorder::new(model));
     {
         let mut obs: Vec<&mut dyn Observer> = vec![&mut env];

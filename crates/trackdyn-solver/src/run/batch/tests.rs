@@ -168,7 +168,7 @@ fn lanes_agree_with_the_reference_path() {
     let lanes = run_group(&ms.iter().collect::<Vec<_>>(), RunOptions::WITH_HISTORY);
     for i in [0, 6] {
         let a = lanes[i].as_ref().expect("runs").history.as_ref().expect("history");
-        let b = simulate_with(&ms[i], RunOptions { history: true, path: SolvePath::Reference })
+        let b = simulate_with(&ms[i], RunOptions { history: true, path: SolvePath::Reference, ..Default::default() })
             .expect("runs")
             .history
             .expect("history");
@@ -312,7 +312,7 @@ fn a_run_is_bit_identical_whatever_its_slot_entry_step_and_simd_level() {
                     (0..n).map(|k| class[(k + 2) % n]).collect(),
                 ];
                 for order in orders {
-                    let opts = PoolOptions { width, history: true, simd: Some(level) };
+                    let opts = PoolOptions { history: true, simd: Some(level), ..PoolOptions::new(width) };
                     let (out, events) = pooled(&ms, &order, opts);
                     for &i in &order {
                         let got = out[i].as_ref().unwrap_or_else(|| panic!("run {i} not reported"));
@@ -350,7 +350,7 @@ fn runs_take_the_slots_of_lanes_failing_together_as_alone() {
             let events = std::cell::RefCell::new(Vec::new());
             let mut source = queue.iter().map(|&i| (i, &ms[i]));
             run_pool(
-                PoolOptions { width: 3, history: false, simd: Some(level) },
+                PoolOptions { simd: Some(level), ..PoolOptions::new(3) },
                 || source.next(),
                 |i, o| {
                     events.borrow_mut().push(i);
