@@ -107,7 +107,8 @@ fn cell(surface: &str, law: &str, rho: f64, vehicle: &str) -> Model {
 type Histories = Vec<(String, &'static str, Vec<f64>)>;
 
 fn history(m: &Model, path: SolvePath) -> Result<Histories, SolverError> {
-    simulate_with(m, RunOptions { history: true, path, ..Default::default() }).map(|o| o.history.expect("history asked for"))
+    simulate_with(m, RunOptions { history: true, path, ..Default::default() })
+        .map(|o| o.history.expect("history asked for"))
 }
 
 /// Every history column (probe deflection, contact forces, body accelerations) agrees to 1e-8

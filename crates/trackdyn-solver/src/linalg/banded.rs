@@ -175,7 +175,7 @@ impl SymBanded {
 }
 
 /// A square matrix of order `n` stored by its nonempty rows, grouped by their number of
-/// entries: the rows of a [`RowClass`] hold `len` entries each, in ascending columns. A row's
+/// entries: the rows of a row class hold `len` entries each, in ascending columns. A row's
 /// product is its entries' products summed left to right from −0.0 (as `Iterator::sum`), and the
 /// rows are independent, so the order of the classes changes no bit of a product. Rows of one
 /// length let the lane kernels take two rows at a time with no branch on a row's length (the
