@@ -418,11 +418,22 @@ impl<'f, M: Borrow<Model>> Pool<'f, M> {
     /// One step of every lane: each its own step number; a lane that fails is reported and
     /// removed.
     fn step(&mut self, done: &mut impl FnMut(usize, Result<Outcome, SolverError>)) {
-        self.shared.fit(self.lanes.len());
         let times: Vec<(f64, f64)> = self.lanes.iter_mut().map(|lane| lane.lp.begin(lane.step)).collect();
-        self.shared.gather(&self.lanes);
-        self.shared.solve();
-        self.shared.r.scatter(&mut self.lanes.iter_mut().map(|lane| &mut lane.un[..]).collect::<Vec<_>>());
+        match &mut self.lanes[..] {
+            // One run in flight (and no level asked for): the scalar passes of a run alone, on
+            // its own vectors. The same bits as a lane of one; no copies into and out of the
+            // blocks, and the scalar product is faster than the lane kernel at one lane.
+            [lane] if self.shared.simd.is_none() => {
+                lane.lp.track_rhs(&mut lane.un);
+                self.fac.solve_in_place(&mut lane.un);
+            }
+            lanes => {
+                self.shared.fit(lanes.len());
+                self.shared.gather(lanes);
+                self.shared.solve();
+                self.shared.r.scatter(&mut lanes.iter_mut().map(|lane| &mut lane.un[..]).collect::<Vec<_>>());
+            }
+        }
         let mut failed = Vec::new();
         for (l, lane) in self.lanes.iter_mut().enumerate() {
             match lane.finish_step(times[l]) {

@@ -357,7 +357,7 @@ impl<M: Borrow<Model>> Loop<M> {
 
     /// The track's right-hand side r = M·h_a + C·h_v (h_a carrying the α history with
     /// HHT-α) into `un`.
-    fn track_rhs(&self, un: &mut [f64]) {
+    pub(crate) fn track_rhs(&self, un: &mut [f64]) {
         self.m_sp.mul(self.track.inertia_history(), un);
         self.c_sp.mul_add(self.track.hv(), un);
     }
