@@ -11,7 +11,8 @@
 //! passes; coupling the wheels to u₀ ([`FastStep::couple`]), advancing the motion, the blow-up
 //! checks and the observers after them. The track's state stays in each run's own vectors:
 //! per step its M operand (and the DOFs C reads of its h_v) are gathered into the lane blocks
-//! and u₀ is copied back out.
+//! and u₀ is copied back out. A pool with one run in flight (and no SIMD level asked for)
+//! skips the blocks and takes the scalar passes of a run alone, which give the same bits.
 //!
 //! **Continuous batching.** A pool ([`run_pool`]) has a number of slots (its width) over one
 //! operator and draws its runs from a source, one at a time, as slots free up: a lane retires
