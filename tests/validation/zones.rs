@@ -151,7 +151,11 @@ fn the_step_changes_the_deflection() {
 
 /// Every result column of a run, bitwise.
 fn bits(p: &ModelParams) -> Vec<(String, u64)> {
-    let r = simulate(&p.validate().unwrap()).unwrap().results;
+    result_bits(&simulate(&p.validate().unwrap()).unwrap().results)
+}
+
+/// Every result column of `r` but the wall time and the zones', bitwise, in column order.
+fn result_bits(r: &trackdyn_solver::Results) -> Vec<(String, u64)> {
     let mut v: Vec<(String, u64)> = r
         .columns()
         .into_iter()
@@ -169,15 +173,21 @@ fn bits(p: &ModelParams) -> Vec<(String, u64)> {
     v
 }
 
+/// The report's slab track model (studies/seed-report/model.json) with a time step of 2e-4 s.
+fn report_model_coarse() -> serde_json::Value {
+    let text =
+        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../studies/seed-report/model.json")).unwrap();
+    let mut v: serde_json::Value = serde_json::from_str(&text).unwrap();
+    v["solver"]["time_step"] = json!(2.0e-4);
+    v
+}
+
 /// A zone that repeats the track's own values, its boundaries at pads (so the mesh is the
 /// same), gives bit for bit the results of the track without it: the report's slab track at
 /// 37 m/s, over the probe's panel (joint to joint), every layer repeated, and one at the start of the track, which the semi-infinite end takes.
 #[test]
 fn a_zone_of_the_base_values_changes_nothing() {
-    let text =
-        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../studies/seed-report/model.json")).unwrap();
-    let mut v: serde_json::Value = serde_json::from_str(&text).unwrap();
-    v["solver"]["time_step"] = json!(2.0e-4);
+    let mut v = report_model_coarse();
     let base = ModelParams::from_json_value(&v).unwrap();
     v["track"]["zones"] = json!([
         {"from": 38.375, "to": 43.175,
@@ -199,10 +209,7 @@ fn a_zone_of_the_base_values_changes_nothing() {
 #[test]
 fn a_run_watching_fewer_peaks_keeps_the_others_bit_for_bit() {
     use trackdyn_solver::{RunOptions, Watch, simulate_with};
-    let text =
-        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../studies/seed-report/model.json")).unwrap();
-    let mut v: serde_json::Value = serde_json::from_str(&text).unwrap();
-    v["solver"]["time_step"] = json!(2.0e-4);
+    let mut v = report_model_coarse();
     v["track"]["zones"] = json!([{"from": 38.375, "to": 43.175, "pads": {"stiffness": 6.0e7}}]);
     let m = ModelParams::from_json_value(&v).unwrap().validate().unwrap();
     let all = simulate_with(&m, RunOptions::default()).unwrap().results;
@@ -212,25 +219,14 @@ fn a_run_watching_fewer_peaks_keeps_the_others_bit_for_bit() {
     assert!(all.pad_force_max_n > 0.0 && all.slab_deflection_max_m > 0.0 && all.foundation_load_max_n_m > 0.0);
     assert!(few.zones.is_empty() && few.sleepers.is_none());
     let dropped = ["pad_force_max_n", "slab_deflection_max_m", "foundation_load_max_n_m"];
-    let (a, f) = (all.columns(), few.columns());
+    let (a, f) = (result_bits(&all), result_bits(&few));
     assert_eq!(a.len(), f.len());
-    for (ca, cf) in a.iter().zip(&f) {
-        let bits = |v: &trackdyn_solver::Value| match v {
-            trackdyn_solver::Value::F64(x) => x.to_bits(),
-            trackdyn_solver::Value::U64(n) => *n,
-            trackdyn_solver::Value::Bool(b) => u64::from(*b),
-        };
-        if ca.name == "wall_time_s" {
-            continue;
-        }
-        if dropped.contains(&ca.name) {
-            assert!(matches!(cf.value, trackdyn_solver::Value::F64(x) if x.is_nan()), "{} not watched: NaN", ca.name);
+    for ((name, ba), (name_f, bf)) in a.iter().zip(&f) {
+        assert_eq!(name, name_f);
+        if dropped.contains(&name.as_str()) {
+            assert!(f64::from_bits(*bf).is_nan(), "{name} not watched: NaN");
         } else {
-            assert_eq!(bits(&ca.value), bits(&cf.value), "{}", ca.name);
+            assert_eq!(ba, bf, "{name}");
         }
     }
-    let extra = |r: &trackdyn_solver::Results| -> Vec<(String, u64)> {
-        r.extra_columns().into_iter().filter(|c| !c.0.starts_with("zone_")).map(|(n, _, x)| (n, x.to_bits())).collect()
-    };
-    assert_eq!(extra(&all), extra(&few), "the wheels' and vehicles' columns");
 }
