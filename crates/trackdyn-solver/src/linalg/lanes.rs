@@ -446,7 +446,7 @@ fn class_rows<S: Simd, const NC: usize, const CLEAR: bool>(simd: S, c: &RowClass
 /// 0 with `CLEAR`, as [`SparseRows::mul`]). The rows go two at a time, with no branch on a
 /// row's length: their chains of additions are independent (four at a time measured no
 /// faster). No closures here: a closure is not compiled for the SIMD level of the function
-/// around it (one made the AVX2 product 25 times slower).
+/// around it (one made the AVX2 product take 62 µs instead of 2.2).
 #[inline(always)]
 fn rows_fixed<S: Simd, const L: usize, const NC: usize, const CLEAR: bool>(
     simd: S,
