@@ -327,6 +327,42 @@ fn a_run_is_bit_identical_whatever_its_slot_entry_step_and_simd_level() {
     assert!(mid >= 6 * SimdLevel::available().len(), "runs entered mid-group in only {mid} pools");
 }
 
+/// A run whose operator is not the pool's is run alone at once, with the pool's options (its
+/// histories, the peaks it watches): its outcome is bit for bit that of the run alone with
+/// those options, and so is each run of the pool's own operator beside it.
+#[test]
+fn a_run_of_another_operator_runs_alone_with_the_pools_options() {
+    let ms = models();
+    let watch = Watch { pad_force: false, ..Watch::ALL };
+    let options = RunOptions { history: true, path: SolvePath::Fast, watch };
+    let order = [0, 6, 1, 7, 2];
+    let (out, _) = pooled(&ms, &order, PoolOptions { history: true, watch, ..PoolOptions::new(3) });
+    for &i in &order {
+        let alone = simulate_with(&ms[i], options);
+        let o = alone.as_ref().expect("runs");
+        assert!(o.history.is_some() && o.results.pad_force_max_n.is_nan(), "run {i}: the options hold");
+        assert_eq!(out[i].as_ref().unwrap_or_else(|| panic!("run {i} not reported")), &bits(&alone), "run {i}");
+    }
+}
+
+/// A pool asked for no slots has one: every run it is given is run, one at a time, bit for
+/// bit as alone.
+#[test]
+fn a_pool_of_no_slots_runs_one_run_at_a_time() {
+    let ms = models();
+    let order = [0, 1, 3];
+    let (out, events) = pooled(&ms, &order, PoolOptions::new(0));
+    for &i in &order {
+        assert_eq!(
+            out[i].as_ref().unwrap_or_else(|| panic!("run {i} not reported")),
+            &bits(&simulate(&ms[i])),
+            "run {i}"
+        );
+    }
+    let one_at_a_time = order.iter().flat_map(|&i| [Event::Drawn(i), Event::Done(i)]).collect::<Vec<_>>();
+    assert_eq!(events, one_at_a_time);
+}
+
 /// Lanes failing at the same step, then the next runs of the queue taking their slots at
 /// the following step, at every SIMD level: three failing runs (a deep short dip at 120 m/s,
 /// failing at their own step 248) in a pool of three, followed by two healthy runs that
