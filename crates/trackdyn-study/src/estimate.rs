@@ -9,8 +9,8 @@
 //! track length) and depends on how many runs share the passes over the operator's factor; the
 //! train adds a cost per step for each wheel with a mass beyond the first, each contact spring
 //! and each moving force, the same in any group.
-//! The constants are CPU time measured on the development machine class (2 cores of an Intel
-//! AMD EPYC with AVX2, `nproc` = 2, under the load of other work), see [`COST`]; the check is
+//! The constants are CPU time measured on the development machine class (2 cores of an AMD
+//! EPYC, `nproc` = 2), see [`COST`]; the check is
 //! `scripts/plan_estimate_check.sh`, which runs shipped studies and prints the estimate beside
 //! the measured time.
 
@@ -42,18 +42,23 @@ pub struct CostModel {
     pub per_force_step: f64,
 }
 
-/// The costs of the development machine class: the CPU times per run-step of
-/// `target/release/examples/bench_group` by group size (docs/performance.md, "Lanes in the
-/// runner"), times 1.4, the factor that whole studies measured by
-/// `scripts/plan_estimate_check.sh` on the shared VM needed; the train's terms from single runs
-/// of trains of 4 to 32 wheels, of HSLM-A trains and of Hertz contact against the quarter car
-/// (docs/performance.md, "Cost before running").
+/// The costs of the development machine class, refitted to the current build on the quiet
+/// 2-core VM (docs/performance.md, "Cost before running"): the CPU times per run-step of
+/// `target/release/examples/bench_group` by group size (22.5, 13.8, 9.4 and 7.8 µs per run-step
+/// for groups of 1, 2, 4 and 8 over the report's 2212 DOFs) times 1.16, the factor the rigid
+/// sweep `figures-6-7` measured by `scripts/plan_estimate_check.sh` needed (a whole run does
+/// more than the bench's stepping: the observers of every result column); the run's
+/// bookkeeping from the 10,000 short runs of `examples/ten-thousand-runs.json`, the term per
+/// wheel from the car build-up, the term per contact spring from the three Hertz studies
+/// (`roughness/cosine-dip`, `seed-report/figure-7-hertz`, `roughness/german-low-monte-carlo`:
+/// 1.2 to 2.2 µs, 1.8 taken); the set-up and the moving forces' terms as measured before (the
+/// HSLM-A subset's estimate is 1.15 times its CPU time).
 pub const COST: CostModel = CostModel {
-    per_dof_step: [2.9e-8, 1.26e-8, 1.02e-8, 1.08e-8],
+    per_dof_step: [1.18e-8, 7.2e-9, 4.9e-9, 4.1e-9],
     per_dof_run: 2.8e-6,
-    per_run: 1.5e-3,
-    per_wheel_step: 2.5e-6,
-    per_spring_step: 1.5e-6,
+    per_run: 5e-4,
+    per_wheel_step: 1.6e-6,
+    per_spring_step: 1.8e-6,
     per_force_step: 4.8e-7,
 };
 
