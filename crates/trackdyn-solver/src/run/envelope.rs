@@ -444,3 +444,25 @@ impl Observer for Envelope {
         self.parts.observe(s);
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::Watch;
+
+    /// Each of the three window peaks is watched for its own column, and the zones and
+    /// sleepers for any of their columns (`"zone_"` standing for every zone column): a study
+    /// keeping one column watches that alone, none watches nothing, all watch everything.
+    #[test]
+    fn each_peak_is_watched_for_its_own_columns() {
+        let only = |name: &'static str| Watch::for_columns(move |c| c == name);
+        let none = Watch { pad_force: false, slab_deflection: false, foundation_load: false, parts: false };
+        assert_eq!(Watch::for_columns(|_| false), none);
+        assert_eq!(Watch::for_columns(|_| true), Watch::ALL);
+        assert_eq!(only("pad_force_max_n"), Watch { pad_force: true, ..none });
+        assert_eq!(only("slab_deflection_max_m"), Watch { slab_deflection: true, ..none });
+        assert_eq!(only("foundation_load_max_n_m"), Watch { foundation_load: true, ..none });
+        for part in ["sleeper_displacement_max_m", "ballast_force_max_n", "zone_"] {
+            assert_eq!(only(part), Watch { parts: true, ..none }, "{part}");
+        }
+    }
+}
