@@ -373,6 +373,59 @@ fn plot_refuses_a_line_with_several_y_at_one_x() {
     assert!(!out.exists());
 }
 
+/// A sweep of a parameter whose values are objects (a ballasted track's `track.sleepers`
+/// against none: JSON text and null, as `trackdyn run` stores them) at five speeds each.
+fn write_object_parameter_runs(path: &Path) {
+    let field = |name: &str, t: DataType, nullable: bool, unit: &str| {
+        Field::new(name, t, nullable).with_metadata(HashMap::from([("unit".to_string(), unit.to_string())]))
+    };
+    let schema = Arc::new(Schema::new(vec![
+        field("run_id", DataType::Utf8, false, ""),
+        field("status", DataType::Utf8, false, ""),
+        field("track.sleepers", DataType::Utf8, true, ""),
+        field("train.speed", DataType::Float64, false, "m/s"),
+        field("impact_factor", DataType::Float64, true, "1"),
+    ]));
+    let sleepers = r#"{"mass":300.0,"ballast":{"stiffness":1.32e8,"damping":3.0e4}}"#;
+    let rows: Vec<(Option<&str>, f64)> =
+        [Some(sleepers), None].into_iter().flat_map(|s| (1..=5).map(move |i| (s, 10.0 * f64::from(i)))).collect();
+    let cols: Vec<ArrayRef> = vec![
+        Arc::new(StringArray::from_iter_values((0..rows.len()).map(|i| format!("{i:016x}")))),
+        Arc::new(StringArray::from_iter_values(rows.iter().map(|_| "ok"))),
+        Arc::new(StringArray::from(rows.iter().map(|r| r.0).collect::<Vec<_>>())),
+        Arc::new(Float64Array::from_iter_values(rows.iter().map(|r| r.1))),
+        Arc::new(Float64Array::from_iter_values(
+            rows.iter().map(|r| 0.05 + 1e-3 * r.1 + if r.0.is_some() { 0.02 } else { 0.0 }),
+        )),
+    ];
+    let batch = RecordBatch::try_new(schema.clone(), cols).unwrap();
+    let mut w = ArrowWriter::try_new(std::fs::File::create(path).unwrap(), schema, None).unwrap();
+    w.write(&batch).unwrap();
+    w.close().unwrap();
+}
+
+#[test]
+fn plot_names_a_swept_object_parameter_as_the_group_to_pass() {
+    let d = scratch("object_parameter");
+    let runs = d.join("runs.parquet");
+    write_object_parameter_runs(&runs);
+    let out = d.join("fig.svg");
+    let args = ["plot", runs.to_str().unwrap(), "--y", "impact_factor", "--no-resonance", "-o", out.to_str().unwrap()];
+    let o = trackdyn(&args);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("would zig-zag: `track.sleepers` varies too: pass --group track.sleepers"),
+        "{}",
+        stderr(&o)
+    );
+    assert!(!out.exists());
+    // The hint works as given: one line per value of the object, five points each.
+    let o = trackdyn(&[&args[..], &["--group", "track.sleepers"]].concat());
+    assert!(o.status.success(), "{}", stderr(&o));
+    let series = svg_series(&std::fs::read_to_string(&out).unwrap());
+    assert_eq!(series.iter().map(|s| s.1).collect::<Vec<_>>(), [5, 5], "{series:?}");
+}
+
 #[test]
 fn plot_png_decodes_with_one_colour_per_y_column() {
     let d = scratch("png_two_y");

@@ -330,7 +330,10 @@ fn check_one_y_per_x(points: &[(f64, f64)], label: &str, inp: &Input, a: &Args) 
     }
     let varying = varying_parameters(inp, a);
     let hint = match varying.first() {
-        Some(v) => format!("`{}` varies too: pass --group {v} to draw one line per value", varying.join("`, `")),
+        Some(v) => {
+            let verb = if varying.len() > 1 { "vary" } else { "varies" };
+            format!("`{}` {verb} too: pass --group {v} to draw one line per value", varying.join("`, `"))
+        }
         None => "pass --group COLUMN with the column that tells these runs apart".to_string(),
     };
     bail!(
@@ -448,18 +451,23 @@ fn warn_varying(inp: &Input, a: &Args) {
 }
 
 /// The parameters that take several values among the plotted rows and are neither x nor the
-/// group.
+/// group: numbers, and text such as a swept object (`track.sleepers` as JSON, or null), which
+/// --group takes as well.
 fn varying_parameters(inp: &Input, a: &Args) -> Vec<String> {
     let mut out = Vec::new();
     for c in &inp.table.columns {
         let parameter = if c.role.is_empty() { c.name.contains('.') } else { c.role == "parameter" };
-        if !parameter || c.name == a.x || Some(&c.name) == a.group.as_ref() || !c.is_numeric() {
+        if !parameter || c.name == a.x || Some(&c.name) == a.group.as_ref() {
             continue;
         }
-        let mut vals: Vec<String> = inp.ok.iter().map(|&r| c.label(r)).collect();
+        // Within one line: among the rows of one value of the group column (a zipped parameter
+        // that changes with the group, as a slab with its sleepers, draws no zig-zag).
+        let group = a.group.as_ref().and_then(|g| inp.table.column(g).ok());
+        let mut vals: Vec<(String, String)> =
+            inp.ok.iter().map(|&r| (group.map_or_else(String::new, |g| g.label(r)), c.label(r))).collect();
         vals.sort();
         vals.dedup();
-        if vals.len() > 1 {
+        if vals.windows(2).any(|w| w[0].0 == w[1].0) {
             out.push(c.name.clone());
         }
     }
