@@ -1,9 +1,10 @@
 //! The cost of a study before it runs (`trackdyn plan`, Python's `trackdyn.plan`): the time
-//! steps of every run (each validated model knows its time step and duration), the lane
-//! groups the runner would form (runs sharing a track operator, up to the lane width at a
-//! time, [`crate::runner`]), and from them and a measured cost per run-step an estimate of the
-//! CPU time and of the wall time on a number of threads. Runs far longer than the others are
-//! named, since they decide the wall time.
+//! steps of every run (each validated model knows its time step and duration), and from them
+//! and a measured cost per run-step an estimate of the CPU time and of the wall time on a
+//! number of threads, by playing out the runner's schedule ([`crate::runner`]): its workers
+//! take the runs from its own queues, one per track operator, into lane pools that admit the
+//! next run as a lane frees up, each step priced at the pool's occupancy. Runs far longer than
+//! the others are named, since they decide the wall time.
 //!
 //! The cost of a run-step is proportional to the track's DOFs (docs/performance.md: linear in
 //! track length) and depends on how many runs share the passes over the operator's factor; the
@@ -17,6 +18,7 @@
 use rayon::prelude::*;
 use serde::Serialize;
 
+use crate::runner::queue::{Queues, Task};
 use crate::runner::{Entry, plan_entry, plan_groups};
 use crate::sweep::Study;
 
@@ -49,16 +51,17 @@ pub struct CostModel {
 /// sweep `figures-6-7` measured by `scripts/plan_estimate_check.sh` needed (a whole run does
 /// more than the bench's stepping: the observers of every result column); the run's
 /// bookkeeping from the 10,000 short runs of `examples/ten-thousand-runs.json`, the term per
-/// wheel from the car build-up, the term per contact spring from the three Hertz studies
-/// (`roughness/cosine-dip`, `seed-report/figure-7-hertz`, `roughness/german-low-monte-carlo`:
-/// 1.2 to 2.2 µs, 1.8 taken); the set-up and the moving forces' terms as measured before (the
-/// HSLM-A subset's estimate is 1.15 times its CPU time).
+/// wheel from the car build-up, the term per contact spring from the four Hertz studies
+/// (`roughness/cosine-dip`, `seed-report/figure-7-hertz`, `roughness/german-low-monte-carlo`,
+/// `roughness/wheel-flat`) with the runner's schedule played out (as `estimate` does: 0.8 µs); the
+/// set-up and the moving forces' terms as measured before (the HSLM-A subset's estimate is
+/// 1.04 times its CPU time on two threads).
 pub const COST: CostModel = CostModel {
     per_dof_step: [1.18e-8, 7.2e-9, 4.9e-9, 4.1e-9],
     per_dof_run: 2.8e-6,
     per_run: 5e-4,
     per_wheel_step: 1.6e-6,
-    per_spring_step: 1.8e-6,
+    per_spring_step: 8e-7,
     per_force_step: 4.8e-7,
 };
 
@@ -95,6 +98,13 @@ impl CostModel {
     fn run_s(&self, e: &Entry, lanes: usize) -> f64 {
         e.cost * self.per_dof_step(lanes) + e.steps as f64 * self.per_train_step(e) + set_up(e, self)
     }
+
+    /// The CPU time of one step of a run in a pool of `lanes` runs \[s\]: its track's DOFs at
+    /// the pool's cost per DOF-step, and its train's terms.
+    fn step_s(&self, e: &Entry, lanes: usize) -> f64 {
+        let dofs = if e.steps == 0 { 0.0 } else { e.cost / e.steps as f64 };
+        dofs * self.per_dof_step(lanes) + self.per_train_step(e)
+    }
 }
 
 /// A run whose steps × DOFs are far above the median run's.
@@ -121,16 +131,19 @@ pub struct Estimate {
     pub steps_median: u64,
     /// See `steps_min`.
     pub steps_max: u64,
-    /// Lane groups the runner would form.
+    /// Lane groups of up to `lane_width` runs sharing an operator, longest first: a count of
+    /// the pools' worth of runs (the runner refills a pool's free lanes from its operator's
+    /// queue, so a pool may hold more runs over its life).
     pub groups: usize,
     /// Most runs per group (the SIMD lane width of this machine, or as asked).
     pub lane_width: usize,
-    /// Estimated CPU time \[s\].
+    /// Estimated CPU time on `threads` threads \[s\] (more threads serve an operator's runs in
+    /// more pools, each less full at its end).
     pub cpu_s: f64,
-    /// Threads of the wall-time estimate.
+    /// Threads of the estimate.
     pub threads: usize,
-    /// Estimated wall time on `threads` threads \[s\] (the groups handed out longest first to
-    /// the first free thread, as the runner does).
+    /// Estimated wall time on `threads` threads \[s\]: when the last worker of the played-out
+    /// schedule ends (module docs).
     pub wall_s: f64,
     /// The runs costing more than [`LONG_RUN_RATIO`] times the median run, longest first.
     pub long_runs: Vec<LongRun>,
@@ -144,11 +157,9 @@ pub const LONG_RUN_RATIO: f64 = 4.0;
 pub fn estimate(study: &Study, indices: &[usize], lane_width: usize, threads: usize, cost: &CostModel) -> Estimate {
     let entries: Vec<_> = indices.par_iter().map(|&i| plan_entry(&study.runs[i])).collect();
     let keyed: Vec<_> = entries.iter().map(|e| (e.cost, e.key)).collect();
-    let groups: Vec<Vec<usize>> =
-        plan_groups(&keyed, lane_width.max(1)).into_iter().filter(|g| entries[g[0]].key.is_some()).collect();
-    // Each group's CPU time: its runs' steps × DOFs at the group's per-step cost, their trains'
-    // steps, and set-up.
-    let group_s: Vec<f64> = groups.iter().map(|g| g.iter().map(|&k| cost.run_s(&entries[k], g.len())).sum()).collect();
+    let groups = plan_groups(&keyed, lane_width.max(1)).into_iter().filter(|g| entries[g[0]].key.is_some()).count();
+    let threads = threads.max(1);
+    let (cpu_s, wall_s) = play_out(&entries, lane_width.max(1), threads, cost);
     let valid: Vec<usize> = (0..entries.len()).filter(|&k| entries[k].key.is_some()).collect();
     let mut steps: Vec<u64> = valid.iter().map(|&k| entries[k].steps).collect();
     steps.sort_unstable();
@@ -163,35 +174,96 @@ pub fn estimate(study: &Study, indices: &[usize], lane_width: usize, threads: us
         .map(|&k| LongRun { index: indices[k], steps: entries[k].steps, ratio: alone(k) / median_cost })
         .collect();
     long_runs.sort_by(|a, b| b.ratio.total_cmp(&a.ratio).then(a.index.cmp(&b.index)));
-    let threads = threads.max(1);
     Estimate {
         runs: valid.len(),
         run_steps: steps.iter().sum(),
         steps_min: steps.first().copied().unwrap_or(0),
         steps_median: steps.get(steps.len() / 2).copied().unwrap_or(0),
         steps_max: steps.last().copied().unwrap_or(0),
-        groups: groups.len(),
+        groups,
         lane_width: lane_width.max(1),
-        cpu_s: group_s.iter().sum(),
+        cpu_s,
         threads,
-        wall_s: schedule(&group_s, threads),
+        wall_s,
         long_runs,
+    }
+}
+
+/// The runner's schedule played out on the estimated costs: (CPU, wall) time \[s\] of
+/// `entries` on `threads` workers with pools of `width` lanes. The workers take their tasks
+/// from the runner's own queues ([`Queues`]: a run without an operator alone, or a queue to
+/// serve), a pool admits its queue's next run whenever a lane is free (the run's set-up on the
+/// worker's clock) and steps its lanes at the cost of its occupancy until one retires. The
+/// worker whose clock is earliest acts first, so the queues hand out their runs in the order
+/// the runner's workers would ask for them.
+fn play_out(entries: &[Entry], width: usize, threads: usize, cost: &CostModel) -> (f64, f64) {
+    let keyed: Vec<_> = entries.iter().map(|e| (e.cost, e.key)).collect();
+    let queues = Queues::new(&keyed);
+    let mut workers: Vec<Worker> = (0..threads).map(|_| Worker::default()).collect();
+    let mut cpu = 0.0;
+    while let Some(w) = workers.iter_mut().filter(|w| !w.done).min_by(|a, b| a.clock.total_cmp(&b.clock)) {
+        let spent = w.act(&queues, entries, width, cost);
+        w.clock += spent;
+        cpu += spent;
+    }
+    (cpu, workers.iter().map(|w| w.clock).fold(0.0, f64::max))
+}
+
+/// A worker of [`play_out`]: its clock \[s\], the queue it serves and its pool's lanes (run,
+/// steps left).
+#[derive(Default)]
+struct Worker {
+    clock: f64,
+    serving: Option<usize>,
+    /// The served queue answered that it is empty (it is not asked again, as in a pool).
+    exhausted: bool,
+    lanes: Vec<(usize, u64)>,
+    /// No task is left for it.
+    done: bool,
+}
+
+impl Worker {
+    /// The worker's next move, as the runner's worker makes it: take a task, or admit a run
+    /// into a free lane of its pool, or step the pool until a lane retires, or leave an empty
+    /// queue. Returns the CPU time it spent \[s\].
+    fn act(&mut self, queues: &Queues, entries: &[Entry], width: usize, cost: &CostModel) -> f64 {
+        let Some(q) = self.serving else {
+            match queues.take() {
+                None => self.done = true,
+                Some(Task::Alone(k)) => return set_up(&entries[k], cost),
+                Some(Task::Serve(q)) => (self.serving, self.exhausted) = (Some(q), false),
+            }
+            return 0.0;
+        };
+        // One run admitted per move: while it is set up, the other workers draw from the
+        // queues too (two workers starting on one queue share its runs).
+        if !self.exhausted && self.lanes.len() < width {
+            match queues.pop(q) {
+                Some(k) => {
+                    self.lanes.push((k, entries[k].steps));
+                    return set_up(&entries[k], cost);
+                }
+                None => self.exhausted = true,
+            }
+        }
+        let Some(steps) = self.lanes.iter().map(|l| l.1).min() else {
+            queues.leave(q);
+            self.serving = None;
+            return 0.0;
+        };
+        let n = self.lanes.len();
+        let spent = steps as f64 * self.lanes.iter().map(|&(k, _)| cost.step_s(&entries[k], n)).sum::<f64>();
+        for lane in &mut self.lanes {
+            lane.1 -= steps;
+        }
+        self.lanes.retain(|l| l.1 > 0);
+        spent
     }
 }
 
 /// The set-up CPU time of a run \[s\]: per DOF (its cost over its steps), and per run.
 fn set_up(e: &Entry, cost: &CostModel) -> f64 {
     if e.steps == 0 { 0.0 } else { e.cost / e.steps as f64 * cost.per_dof_run + cost.per_run }
-}
-
-/// The wall time of jobs of `times` \[s\], handed out in order to the first free of `threads`.
-pub fn schedule(times: &[f64], threads: usize) -> f64 {
-    let mut free = vec![0.0f64; threads.max(1)];
-    for &t in times {
-        let k = (0..free.len()).min_by(|&a, &b| free[a].total_cmp(&free[b])).unwrap_or(0);
-        free[k] += t;
-    }
-    free.into_iter().fold(0.0, f64::max)
 }
 
 /// A duration for people: "0.4 s", "42 s", "3.5 min", "2.1 h".
@@ -272,17 +344,6 @@ mod tests {
     use super::*;
 
     #[test]
-    fn schedule_hands_jobs_to_the_first_free_thread() {
-        // Longest first on 2 threads: 5 | 4, then 3 goes to the thread at 4 (7), 2 to the one
-        // at 5 (7), so both end at 7; one thread sums them.
-        assert_eq!(schedule(&[5.0, 4.0, 3.0, 2.0], 2), 7.0);
-        assert_eq!(schedule(&[5.0, 4.0, 3.0, 2.0], 1), 14.0);
-        // One long job bounds the wall time whatever the threads.
-        assert_eq!(schedule(&[10.0, 1.0, 1.0], 4), 10.0);
-        assert_eq!(schedule(&[], 2), 0.0);
-    }
-
-    #[test]
     fn durations_and_counts_read_as_people_write_them() {
         assert_eq!(duration(0.42), "0.4 s");
         assert_eq!(duration(42.4), "42 s");
@@ -342,6 +403,39 @@ mod tests {
         // A shard's runs only.
         let e3 = estimate(&s, &[0, 1], 8, 1, &unit);
         assert_eq!((e3.runs, e3.run_steps, e3.long_runs.len()), (2, steps[0] + steps[1], 0));
+    }
+
+    /// The runner's schedule, derived by hand from its rules: four runs of one operator
+    /// (40 to 43 m/s, so steps S0 > S1 > S2 > S3), a set-up of 1 s each, a cost per DOF-step
+    /// that falls with the pool's occupancy. On two threads both workers serve the one queue,
+    /// admitting one run at a time in turn (r0 and r2 to the first, r1 and r3 to the second),
+    /// so each pool steps two lanes until its shorter run ends and its longer one alone; on one
+    /// thread one pool takes all four, and steps 4, 3, 2 and 1 lanes as they end.
+    #[test]
+    fn the_estimate_plays_out_the_runners_pools() {
+        let s = study(&[40.0, 41.0, 42.0, 43.0]);
+        let all: Vec<usize> = (0..4).collect();
+        let c = [4e-6, 2e-6, 1.5e-6, 1e-6];
+        let cost = CostModel { per_dof_step: c, per_run: 1.0, ..CostModel::ZERO };
+        let models: Vec<_> = s.runs.iter().map(|r| r.params.validate().unwrap()).collect();
+        let st: Vec<f64> = models.iter().map(|m| m.solver().steps() as f64).collect();
+        let dof = models[0].track().ndof() as f64;
+        assert!(st[0] > st[1] && st[1] > st[2] && st[2] > st[3], "{st:?}");
+        let close = |a: f64, b: f64| (a / b - 1.0).abs() < 1e-12;
+
+        let e2 = estimate(&s, &all, 8, 2, &cost);
+        let first = 2.0 + 2.0 * st[2] * dof * c[1] + (st[0] - st[2]) * dof * c[0];
+        let second = 2.0 + 2.0 * st[3] * dof * c[1] + (st[1] - st[3]) * dof * c[0];
+        assert!(close(e2.wall_s, first.max(second)), "{e2:?}: {first} | {second}");
+        assert!(close(e2.cpu_s, first + second), "{e2:?}");
+
+        let e1 = estimate(&s, &all, 8, 1, &cost);
+        let lanes =
+            4.0 * st[3] * c[2] + 3.0 * (st[2] - st[3]) * c[2] + 2.0 * (st[1] - st[2]) * c[1] + (st[0] - st[1]) * c[0];
+        let one = 4.0 + dof * lanes;
+        assert!(close(e1.cpu_s, one) && close(e1.wall_s, one), "{e1:?}: {one}");
+        // Two pools of two lanes cost more CPU than one of four, and end sooner.
+        assert!(e2.cpu_s > e1.cpu_s && e2.wall_s < e1.wall_s);
     }
 
     /// One run of `vehicles` (and `contact`, if any) on the 6 m rail of [`study`], at 40 m/s.

@@ -39,7 +39,7 @@ use crate::shard::Shard;
 use crate::sweep::Study;
 use crate::table::{RunRecord, Status, Store, TableError, encode_part, write_runs};
 
-mod queue;
+pub(crate) mod queue;
 use queue::{Queues, Task};
 
 /// Errors of a batch (not of its runs: those are rows).
