@@ -454,15 +454,15 @@ fn warn_varying(inp: &Input, a: &Args) {
 /// group: numbers, and text such as a swept object (`track.sleepers` as JSON, or null), which
 /// --group takes as well.
 fn varying_parameters(inp: &Input, a: &Args) -> Vec<String> {
+    // Within one line: among the rows of one value of the group column (a zipped parameter
+    // that changes with the group, as a slab with its sleepers, draws no zig-zag).
+    let group = a.group.as_ref().and_then(|g| inp.table.column(g).ok());
     let mut out = Vec::new();
     for c in &inp.table.columns {
         let parameter = if c.role.is_empty() { c.name.contains('.') } else { c.role == "parameter" };
         if !parameter || c.name == a.x || Some(&c.name) == a.group.as_ref() {
             continue;
         }
-        // Within one line: among the rows of one value of the group column (a zipped parameter
-        // that changes with the group, as a slab with its sleepers, draws no zig-zag).
-        let group = a.group.as_ref().and_then(|g| inp.table.column(g).ok());
         let mut vals: Vec<(String, String)> =
             inp.ok.iter().map(|&r| (group.map_or_else(String::new, |g| g.label(r)), c.label(r))).collect();
         vals.sort();
