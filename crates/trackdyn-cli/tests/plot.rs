@@ -422,8 +422,14 @@ fn plot_names_a_swept_object_parameter_as_the_group_to_pass() {
     // The hint works as given: one line per value of the object, five points each.
     let o = trackdyn(&[&args[..], &["--group", "track.sleepers"]].concat());
     assert!(o.status.success(), "{}", stderr(&o));
-    let series = svg_series(&std::fs::read_to_string(&out).unwrap());
+    let svg = std::fs::read_to_string(&out).unwrap();
+    let series = svg_series(&svg);
     assert_eq!(series.iter().map(|s| s.1).collect::<Vec<_>>(), [5, 5], "{series:?}");
+    // The legend writes the object as people do, and its absence as none.
+    let texts = svg_texts(&svg);
+    for t in ["track.sleepers = none", "track.sleepers = {mass: 300, ballast: {stiffness: 1.32e8, damping: 30000}}"] {
+        assert!(texts.iter().any(|s| s == t), "{t}: {texts:?}");
+    }
 }
 
 #[test]

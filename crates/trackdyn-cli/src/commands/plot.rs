@@ -10,7 +10,7 @@ use trackdyn_solver::model::resonance::Resonance;
 use crate::plot::figure::{self, Figure, LegendPosition, Panel, Series};
 use crate::plot::names::or_code;
 use crate::plot::units::{Shown, Units, bare_name};
-use crate::plot::{axis_label, group_by_unit, panel_label, parse_size, resonance, short_number};
+use crate::plot::{axis_label, group_by_unit, legend_value, panel_label, parse_size, resonance, short_number};
 use trackdyn_study::columns::{Column, Table};
 
 /// Plot result columns of a study against a parameter, to PNG or SVG.
@@ -413,7 +413,7 @@ fn groups(
     });
     if !names.is_empty() {
         if names.len() != keys.len() {
-            let values: Vec<&str> = keys.iter().map(|k| k.1.as_str()).collect();
+            let values: Vec<String> = keys.iter().map(|k| legend_value(&k.1)).collect();
             bail!(
                 "{} --group-label given for the {} groups of `{g}` in {} ({}): give one per group, in this order, or none",
                 names.len(),
@@ -430,7 +430,7 @@ fn groups(
 
 /// `track.pads.stiffness = 53.48 MN/m`: the value in the shown unit, to 4 significant digits.
 fn group_label(g: &str, value: Option<f64>, text: &str, shown: &Shown) -> String {
-    let v = value.map_or_else(|| text.to_string(), |v| short_number(v * shown.factor));
+    let v = value.map_or_else(|| legend_value(text), |v| short_number(v * shown.factor));
     let g = or_code(g);
     match shown.unit.as_str() {
         "" | "1" => format!("{g} = {v}"),

@@ -74,6 +74,28 @@ pub fn short_number(x: f64) -> String {
     if s.contains('.') { s.trim_end_matches('0').trim_end_matches('.').to_string() } else { s }
 }
 
+/// A swept value stored as text, for a legend: JSON objects and arrays without quotes, their
+/// numbers as [`short_number`] writes them (`{mass: 300, ballast: {stiffness: 1.32e8}}`), null
+/// as `none` (a swept object left out, e.g. no sleepers); other text as it is.
+pub fn legend_value(text: &str) -> String {
+    fn show(v: &serde_json::Value) -> String {
+        match v {
+            serde_json::Value::Null => "none".to_string(),
+            serde_json::Value::Number(n) => n.as_f64().map_or_else(|| n.to_string(), short_number),
+            serde_json::Value::String(s) => s.clone(),
+            serde_json::Value::Bool(b) => b.to_string(),
+            serde_json::Value::Array(a) => format!("[{}]", a.iter().map(show).collect::<Vec<_>>().join(", ")),
+            serde_json::Value::Object(o) => {
+                format!("{{{}}}", o.iter().map(|(k, v)| format!("{k}: {}", show(v))).collect::<Vec<_>>().join(", "))
+            }
+        }
+    }
+    match serde_json::from_str::<serde_json::Value>(text) {
+        Ok(v @ (serde_json::Value::Null | serde_json::Value::Object(_) | serde_json::Value::Array(_))) => show(&v),
+        _ => text.to_string(),
+    }
+}
+
 /// Parse `WIDTHxHEIGHT` in pixels, e.g. `1600x900`.
 pub fn parse_size(s: &str) -> Result<(u32, u32), String> {
     let (w, h) = s.split_once(['x', 'X']).ok_or_else(|| format!("`{s}`: expected WIDTHxHEIGHT, e.g. 1600x900"))?;
@@ -109,6 +131,18 @@ mod tests {
         assert_eq!(short_number(1.177e8), "1.177e8");
         assert_eq!(short_number(37.0), "37");
         assert_eq!(short_number(0.6), "0.6");
+    }
+
+    #[test]
+    fn swept_objects_read_as_people_write_them() {
+        let sleepers = r#"{"mass":300.0,"ballast":{"stiffness":132000000.0,"damping":30000.0}}"#;
+        assert_eq!(legend_value(sleepers), "{mass: 300, ballast: {stiffness: 1.32e8, damping: 30000}}");
+        assert_eq!(legend_value("null"), "none");
+        assert_eq!(legend_value("[1.5,2]"), "[1.5, 2]");
+        // Text that is not an object, an array or null stays as it is (a quoted word too).
+        assert_eq!(legend_value("hertz"), "hertz");
+        assert_eq!(legend_value("\"hertz\""), "\"hertz\"");
+        assert_eq!(legend_value("12"), "12");
     }
 
     #[test]
