@@ -237,6 +237,31 @@ pub fn format_number(x: f64) -> String {
     if s.contains('.') { s.trim_end_matches('0').trim_end_matches('.').to_string() } else { s }
 }
 
+/// A swept value stored as text (a JSON object, array or null: a model field swept over
+/// whole objects, e.g. `track.sleepers`), as people write it: objects and arrays without
+/// quotes, their numbers by `number`, nulls as `null_as` (`{mass: 300, ballast: {stiffness:
+/// 1.32e8}}`); other text as it is.
+pub fn swept_text(text: &str, number: fn(f64) -> String, null_as: &str) -> String {
+    use serde_json::Value;
+    fn show(v: &Value, number: fn(f64) -> String, null_as: &str) -> String {
+        let list = |items: Vec<String>| items.join(", ");
+        match v {
+            Value::Null => null_as.to_string(),
+            Value::Number(n) => n.as_f64().map_or_else(|| n.to_string(), number),
+            Value::String(s) => s.clone(),
+            Value::Bool(b) => b.to_string(),
+            Value::Array(a) => format!("[{}]", list(a.iter().map(|v| show(v, number, null_as)).collect())),
+            Value::Object(o) => {
+                format!("{{{}}}", list(o.iter().map(|(k, v)| format!("{k}: {}", show(v, number, null_as))).collect()))
+            }
+        }
+    }
+    match serde_json::from_str::<Value>(text) {
+        Ok(v @ (Value::Null | Value::Object(_) | Value::Array(_))) => show(&v, number, null_as),
+        _ => text.to_string(),
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

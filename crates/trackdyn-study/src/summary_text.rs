@@ -5,7 +5,7 @@
 
 use serde_json::{Map, Value};
 
-use crate::columns::format_number;
+use crate::columns::{format_number, swept_text};
 use crate::summary::{Extreme, Group, Summary};
 
 /// Rows of a tie listed by name; the others are counted.
@@ -36,13 +36,14 @@ pub fn aligned(header: &[&str], rows: &[Vec<String>], right: &[bool]) -> Vec<Str
     out
 }
 
-/// A JSON value as a cell: numbers to 6 significant digits, null as `-`.
+/// A JSON value as a cell: numbers to 6 significant digits, null as `-`, a swept object
+/// (stored as JSON text) without its quotes ([`swept_text`]).
 fn show(v: &Value) -> String {
     match v {
         Value::Null => "-".to_string(),
         Value::Number(n) => n.as_f64().map_or_else(|| n.to_string(), format_number),
-        Value::String(s) => s.clone(),
-        v => v.to_string(),
+        Value::String(s) => swept_text(s, format_number, "-"),
+        v => swept_text(&v.to_string(), format_number, "-"),
     }
 }
 
@@ -54,8 +55,18 @@ fn place(m: &Map<String, Value>) -> String {
     m.iter().map(|(k, v)| format!("{k} = {}", show(v))).collect::<Vec<_>>().join(", ")
 }
 
+/// A result to 6 significant digits (also in exponent form, where [`format_number`] keeps
+/// every digit so that swept values stay apart), `-` when not finite.
 fn number(x: f64) -> String {
-    if x.is_finite() { format_number(x) } else { "-".to_string() }
+    if !x.is_finite() {
+        return "-".to_string();
+    }
+    if x == 0.0 || (1e-3..1e6).contains(&x.abs()) {
+        return format_number(x);
+    }
+    let s = format!("{x:.5e}");
+    let (m, e) = s.split_once('e').unwrap_or((&s, "0"));
+    format!("{}e{e}", m.trim_end_matches('0').trim_end_matches('.'))
 }
 
 /// The cells of an extreme: its value and where (or `tie: N runs`).
@@ -154,6 +165,24 @@ pub fn table_lines(s: &Summary) -> Vec<String> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn results_have_six_significant_digits() {
+        assert_eq!(number(7.016771158885327e-4), "7.01677e-4");
+        assert_eq!(number(-2.5e-5), "-2.5e-5");
+        assert_eq!(number(123456789.0), "1.23457e8");
+        assert_eq!(number(0.058549123), "0.0585491");
+        assert_eq!(number(0.0), "0");
+        assert_eq!(number(f64::NAN), "-");
+    }
+
+    #[test]
+    fn swept_objects_read_as_people_write_them() {
+        let sleepers = Value::String(r#"{"mass":300.0,"ballast":{"stiffness":132000000.0,"damping":30000.0}}"#.into());
+        assert_eq!(show(&sleepers), "{mass: 300, ballast: {stiffness: 1.32e8, damping: 30000}}");
+        assert_eq!(show(&Value::String("null".into())), "-");
+        assert_eq!(show(&Value::String("hertz".into())), "hertz");
+    }
 
     #[test]
     fn columns_align_to_their_widest_cell() {

@@ -75,25 +75,10 @@ pub fn short_number(x: f64) -> String {
 }
 
 /// A swept value stored as text, for a legend: JSON objects and arrays without quotes, their
-/// numbers as [`short_number`] writes them (`{mass: 300, ballast: {stiffness: 1.32e8}}`), null
-/// as `none` (a swept object left out, e.g. no sleepers); other text as it is.
+/// numbers as [`short_number`] writes them, null as `none` (a swept object left out, e.g. no
+/// sleepers); other text as it is ([`trackdyn_study::columns::swept_text`]).
 pub fn legend_value(text: &str) -> String {
-    fn show(v: &serde_json::Value) -> String {
-        match v {
-            serde_json::Value::Null => "none".to_string(),
-            serde_json::Value::Number(n) => n.as_f64().map_or_else(|| n.to_string(), short_number),
-            serde_json::Value::String(s) => s.clone(),
-            serde_json::Value::Bool(b) => b.to_string(),
-            serde_json::Value::Array(a) => format!("[{}]", a.iter().map(show).collect::<Vec<_>>().join(", ")),
-            serde_json::Value::Object(o) => {
-                format!("{{{}}}", o.iter().map(|(k, v)| format!("{k}: {}", show(v))).collect::<Vec<_>>().join(", "))
-            }
-        }
-    }
-    match serde_json::from_str::<serde_json::Value>(text) {
-        Ok(v @ (serde_json::Value::Null | serde_json::Value::Object(_) | serde_json::Value::Array(_))) => show(&v),
-        _ => text.to_string(),
-    }
+    trackdyn_study::columns::swept_text(text, short_number, "none")
 }
 
 /// Parse `WIDTHxHEIGHT` in pixels, e.g. `1600x900`.
