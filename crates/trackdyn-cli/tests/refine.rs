@@ -332,7 +332,12 @@ fn export_csv_reads_back_to_the_table() {
     assert_eq!(run(&["export", s(&out), "--csv"]).stdout, std::fs::read(&csv).unwrap());
     assert_eq!(run(&["export", s(&out)]).stdout, std::fs::read(&csv).unwrap());
     let plain = d.path().join("plain.csv");
-    assert!(run(&["export", s(&out), "-o", s(&plain)]).status.success());
+    let o = run(&["export", s(&out), "-o", s(&plain)]);
+    assert!(o.status.success());
+    // The file is named on stderr with its size, as plot does (stdout stays empty).
+    let said = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(said.trim_end(), format!("wrote {}: {} runs, {} columns", plain.display(), t.num_rows(), names.len()));
+    assert!(o.stdout.is_empty());
     assert_eq!(std::fs::read(&plain).unwrap(), std::fs::read(&csv).unwrap());
     let refused = run(&["export", s(&out), "-o", s(&d.path().join("runs.xlsx"))]);
     assert_eq!(refused.status.code(), Some(2));

@@ -88,9 +88,13 @@ pub fn run(a: Args) -> anyhow::Result<ExitCode> {
     }
     let _ = a.csv;
     let path = table_path(&a.dir);
-    let text = to_csv(&Table::read(&path)?, a.delimiter);
+    let table = Table::read(&path)?;
+    let text = to_csv(&table, a.delimiter);
     match &a.output {
-        Some(f) => crate::output::write(f, text.as_bytes(), &[&path])?,
+        Some(f) => {
+            crate::output::write(f, text.as_bytes(), &[&path])?;
+            eprintln!("wrote {}: {} runs, {} columns", f.display(), table.rows, table.columns.len());
+        }
         None => std::io::stdout().lock().write_all(text.as_bytes()).context("writing to standard output")?,
     }
     Ok(ExitCode::SUCCESS)
