@@ -11,10 +11,11 @@ use trackdyn_study::{Shard, Study};
 /// Every run's model is built and checked; runs with invalid values are listed (they would be
 /// recorded as failed by `trackdyn run`) and make the exit code 1. The plan ends with the
 /// estimated cost: the time steps of the runs (each model knows its time step and duration),
-/// the lane groups the runner forms (runs sharing a track operator, up to 8 at a time with
-/// AVX2 or AVX-512), and the CPU and wall time from costs per run-step measured on the 2-core
-/// development VM (docs/performance.md, "Cost before running"); runs costing more than 4 times the
-/// median run are named.
+/// and the CPU and wall time of the runner's schedule played out on them (runs sharing a track
+/// operator stepped together in pools of up to 8 with AVX2 or AVX-512, each worker's pool
+/// taking the next run of its operator as a lane frees up) at costs per run-step measured on
+/// the 2-core development VM (docs/performance.md, "Cost before running"); runs costing more
+/// than 4 times the median run are named.
 #[derive(clap::Args)]
 pub struct Args {
     /// Study file (JSON, or TOML for a name ending in .toml).
@@ -30,7 +31,8 @@ pub struct Args {
     /// 'train.contact={"law": "hertz", "wheel_radius": 0.43}'`. Repeatable.
     #[arg(long = "set", value_name = "PATH=VALUE")]
     sets: Vec<String>,
-    /// Threads of the wall-time estimate, as `trackdyn run --jobs` (default: all cores).
+    /// Threads to estimate for, as `trackdyn run --jobs` (default: all cores): the wall time and
+    /// also the CPU time depend on them (more workers, more pools, each emptier at its end).
     #[arg(long, value_name = "N")]
     jobs: Option<usize>,
 }
