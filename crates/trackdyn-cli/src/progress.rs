@@ -6,9 +6,12 @@
 //! part that gives way, truncated to what the terminal's width leaves after the fixed-width
 //! parts (elapsed time, a 16-column bar, runs done / to do and failures, ETA). It counts the
 //! runs of this batch only (runs already done by an earlier invocation are named in the label,
-//! never appended to it), and its fill and ETA are weighted by each run's time steps, not by
-//! the number of runs: the runner starts the longest runs first, so a count of runs would make
-//! the early ETA far too long. With nothing left to run it is not drawn at all.
+//! never appended to it), and its fill and ETA are weighted by time steps, not by the number of
+//! runs: the runner starts the longest runs first, so a count of runs would make the early ETA
+//! far too long; and the steps counted are those the lane pools have taken, runs in flight
+//! included (the runs that ended, where more), so that the long runs in flight count as they
+//! go. The lines come every [`LINE_INTERVAL`] while runs are in flight, not only as runs end.
+//! With nothing left to run it is not drawn at all.
 
 use std::io::IsTerminal;
 use std::time::{Duration, Instant};
@@ -61,6 +64,8 @@ pub struct Count {
     pub steps: u64,
     /// Time steps of the finished runs.
     pub steps_done: u64,
+    /// Time steps the lane pools have taken, runs in flight included.
+    pub steps_taken: u64,
     /// When the batch started.
     pub start: Instant,
 }
@@ -68,7 +73,8 @@ pub struct Count {
 impl Count {
     fn new(batch: &Batch) -> Count {
         let runs = batch.total.saturating_sub(batch.done);
-        Count { runs, done: 0, failed: 0, steps: batch.steps.iter().sum(), steps_done: 0, start: Instant::now() }
+        let steps = batch.steps.iter().sum();
+        Count { runs, done: 0, failed: 0, steps, steps_done: 0, steps_taken: 0, start: Instant::now() }
     }
 
     fn advance(&mut self, ok: bool, steps: u64) {
@@ -83,11 +89,17 @@ impl Count {
         format!("{}/{} {noun}, {} failed", self.done, self.runs, self.failed)
     }
 
+    /// The time steps done: those the pools have taken, or of the finished runs where more
+    /// (a run stepped outside a pool), at most the batch's.
+    pub fn progress(&self) -> u64 {
+        self.steps_done.max(self.steps_taken).min(self.steps)
+    }
+
     /// Seconds left at the rate of the time steps done so far; `None` before any.
     pub fn eta_s(&self) -> Option<f64> {
         let elapsed = self.start.elapsed().as_secs_f64();
-        (self.steps_done > 0)
-            .then(|| self.steps.saturating_sub(self.steps_done) as f64 * elapsed / self.steps_done as f64)
+        let done = self.progress();
+        (done > 0).then(|| self.steps.saturating_sub(done) as f64 * elapsed / done as f64)
     }
 }
 
@@ -150,24 +162,43 @@ impl Progress for Reporter {
             Reporter::Bar { bar, count, .. } => {
                 count.advance(ok, steps);
                 bar.set_prefix(count.runs_text());
-                bar.inc(steps);
+                bar.set_position(count.progress());
             }
-            Reporter::Lines { label, count, last } => {
-                count.advance(ok, steps);
-                if last.elapsed() >= LINE_INTERVAL {
-                    *last = Instant::now();
-                    let eta = count.eta_s().map_or("?".to_string(), |s| format!("{s:.0} s"));
-                    eprintln!("{label}: {}, ETA {eta}", count.runs_text());
-                }
-            }
+            Reporter::Lines { count, .. } => count.advance(ok, steps),
             Reporter::Quiet => {}
         }
+        self.line_if_due();
+    }
+
+    fn tick(&mut self, steps_taken: u64) {
+        match self {
+            Reporter::Bar { bar, count, .. } => {
+                count.steps_taken = steps_taken;
+                bar.set_position(count.progress());
+            }
+            Reporter::Lines { count, .. } => count.steps_taken = steps_taken,
+            Reporter::Quiet => {}
+        }
+        self.line_if_due();
     }
 
     fn finish(&mut self) {
         if let Reporter::Bar { bar, .. } = self {
             bar.disable_steady_tick();
             bar.finish_and_clear();
+        }
+    }
+}
+
+impl Reporter {
+    /// Without a bar: the line of runs done and ETA, once every [`LINE_INTERVAL`].
+    fn line_if_due(&mut self) {
+        if let Reporter::Lines { label, count, last } = self
+            && last.elapsed() >= LINE_INTERVAL
+        {
+            *last = Instant::now();
+            let eta = count.eta_s().map_or("?".to_string(), |s| format!("{s:.0} s"));
+            eprintln!("{label}: {}, ETA {eta}", count.runs_text());
         }
     }
 }
@@ -234,5 +265,29 @@ mod tests {
         c.advance(true, 900);
         let eta = c.eta_s().unwrap();
         assert!((eta - 1.0).abs() < 0.01, "{eta}");
+    }
+
+    #[test]
+    fn the_eta_counts_the_steps_of_runs_in_flight() {
+        // Two runs of 600 and 400 steps, 3 s in: no run has ended, but the pools have taken
+        // 300 steps (the two lanes 150 each), so 700 are left at 100 a second; then the
+        // short run ends with 500 taken in 5 s, and a pool's count below the finished runs'
+        // (a run stepped alone) leaves the finished runs' steps.
+        let mut c = Count::new(&batch(2, 0, 0, &[600, 400]));
+        c.start = Instant::now() - Duration::from_secs(3);
+        assert_eq!(c.eta_s(), None);
+        c.steps_taken = 300;
+        assert_eq!(c.progress(), 300);
+        let eta = c.eta_s().unwrap();
+        assert!((eta - 7.0).abs() < 0.05, "{eta}");
+        c.start = Instant::now() - Duration::from_secs(5);
+        c.advance(true, 400);
+        c.steps_taken = 500;
+        let eta = c.eta_s().unwrap();
+        assert!((eta - 5.0).abs() < 0.05, "{eta}");
+        c.steps_taken = 100;
+        assert_eq!(c.progress(), 400);
+        c.steps_taken = 5000;
+        assert_eq!(c.progress(), 1000, "at most the batch's steps");
     }
 }

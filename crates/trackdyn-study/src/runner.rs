@@ -24,7 +24,7 @@ use std::cell::RefCell;
 use std::collections::HashMap;
 use std::panic::AssertUnwindSafe;
 use std::path::PathBuf;
-use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 use std::sync::{Arc, mpsc};
 use std::time::{Duration, Instant};
 
@@ -126,6 +126,10 @@ pub trait Progress {
     fn start(&mut self, batch: &Batch);
     /// One more run finished, a run of `steps` time steps (as [`Batch::steps`] gave it).
     fn advance(&mut self, ok: bool, steps: u64);
+    /// The time steps the batch's lane pools have taken so far, runs in flight included (told
+    /// every few tens of milliseconds while the batch runs; the runs stepped outside a pool
+    /// are not in it). Nothing by default.
+    fn tick(&mut self, _steps_taken: u64) {}
     /// The batch is over.
     fn finish(&mut self);
 }
@@ -139,16 +143,22 @@ impl Progress for Silent {
     fn finish(&mut self) {}
 }
 
-/// A [`Progress`] with the steps of each pending run, by its index in the study.
+/// A [`Progress`] with the steps of each pending run, by its index in the study, and the
+/// steps the pools have taken.
 struct Tracker<'a> {
     progress: &'a mut dyn Progress,
     steps: std::collections::HashMap<usize, u64>,
+    taken: &'a AtomicU64,
 }
 
 impl Tracker<'_> {
     fn advance(&mut self, run: usize, ok: bool) {
         let steps = self.steps.get(&run).copied().unwrap_or(0);
         self.progress.advance(ok, steps);
+    }
+
+    fn tick(&mut self) {
+        self.progress.tick(self.taken.load(Ordering::Relaxed));
     }
 }
 
@@ -299,14 +309,15 @@ fn select(study: &Study, store: &Store, opts: &RunOptions) -> (Vec<usize>, Vec<u
 }
 
 /// Run `pending` on `pool`: its runs queued by operator ([`Queues`]), each worker taking the
-/// next task when it is free, until done or `halt`.
+/// next task when it is free, until done or `halt`; each run's outcome goes to `tx`, and the
+/// pools add the steps they take to `taken`.
 fn work(
     study: &Study,
     (pending, entries): (&[usize], Vec<(f64, Option<OperatorKey>)>),
     pool_opts: PoolOptions,
     pool: &rayon::ThreadPool,
     halt: &(dyn Fn() -> bool + Sync),
-    tx: mpsc::Sender<Finished>,
+    (tx, taken): (mpsc::Sender<Finished>, &AtomicU64),
 ) {
     let queues = Queues::new(&entries);
     drop(entries);
@@ -320,8 +331,16 @@ fn work(
                     let _ = tx.send((pending[k], r, wall));
                 }
                 Some(Task::Serve(q)) => {
-                    let feed =
-                        Feed { study, pending, queues: &queues, q, halt, tx: &tx, in_flight: RefCell::default() };
+                    let feed = Feed {
+                        study,
+                        pending,
+                        queues: &queues,
+                        q,
+                        halt,
+                        tx: &tx,
+                        taken,
+                        in_flight: RefCell::default(),
+                    };
                     feed.serve(pool_opts);
                     queues.leave(q);
                 }
@@ -340,6 +359,8 @@ struct Feed<'a> {
     q: usize,
     halt: &'a (dyn Fn() -> bool + Sync),
     tx: &'a mpsc::Sender<Finished>,
+    /// The time steps the batch's pools have taken.
+    taken: &'a AtomicU64,
     /// The runs in the pool (by their place in `pending`) and when each entered.
     in_flight: RefCell<HashMap<usize, Instant>>,
 }
@@ -351,7 +372,7 @@ impl Feed<'_> {
     fn serve(&self, opts: PoolOptions) {
         loop {
             let pooled = std::panic::catch_unwind(AssertUnwindSafe(|| {
-                batch::run_pool(opts, || self.next(), |k, r| self.done(k, r));
+                batch::run_pool_counting(opts, || self.next(), |k, r| self.done(k, r), self.taken);
             }));
             if pooled.is_ok() {
                 return;
@@ -417,6 +438,7 @@ fn collect(
     let mut failure = None;
     loop {
         let msg = rx.recv_timeout(Duration::from_millis(50));
+        progress.tick();
         let disconnected = matches!(msg, Err(mpsc::RecvTimeoutError::Disconnected));
         if let Ok((i, r, wall)) = msg {
             let id = study.runs[i].id;
@@ -475,7 +497,9 @@ pub fn run_study(
     let steps: Vec<u64> = entries.iter().map(|e| e.steps).collect();
     let round = pending.iter().map(|&i| study.runs[i].round).max().unwrap_or(0);
     progress.start(&Batch { total: selected.len(), done: skipped, round, steps: &steps });
-    let mut tracker = Tracker { progress, steps: pending.iter().copied().zip(steps.iter().copied()).collect() };
+    let taken = AtomicU64::new(0);
+    let steps_of = pending.iter().copied().zip(steps.iter().copied()).collect();
+    let mut tracker = Tracker { progress, steps: steps_of, taken: &taken };
     let entries: Vec<(f64, Option<OperatorKey>)> = entries.into_iter().map(|e| (e.cost, e.key)).collect();
     let abort = AtomicBool::new(false);
     let (tx, rx) = mpsc::channel::<Finished>();
@@ -483,7 +507,8 @@ pub fn run_study(
     let collected = std::thread::scope(|scope| {
         let (pending, abort, pool, halt) = (&pending, &abort, &pool, &halt);
         let pool_opts = PoolOptions { width: opts.lane_width(), history: false, simd: opts.simd, watch: study.watch() };
-        scope.spawn(move || work(study, (pending, entries), pool_opts, pool, halt, tx));
+        let taken = &taken;
+        scope.spawn(move || work(study, (pending, entries), pool_opts, pool, halt, (tx, taken)));
         collect(study, &out, &mut store, opts, &mut tracker, abort, rx)
     });
     tracker.progress.finish();

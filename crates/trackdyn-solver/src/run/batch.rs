@@ -31,6 +31,7 @@
 
 use std::borrow::Borrow;
 use std::hash::{DefaultHasher, Hash, Hasher};
+use std::sync::atomic::{AtomicU64, Ordering};
 
 use crate::error::SolverError;
 use crate::linalg::banded::{BandedLdlt, SparseRows, SymBanded};
@@ -168,8 +169,22 @@ pub fn run_group_with(
 /// operator cannot be factored (each then fails as it would alone).
 pub fn run_pool<M: Borrow<Model>>(
     opts: PoolOptions,
+    next: impl FnMut() -> Option<(usize, M)>,
+    done: impl FnMut(usize, Result<Outcome, SolverError>),
+) {
+    run_pool_counting(opts, next, done, &AtomicU64::new(0));
+}
+
+/// [`run_pool`], adding to `steps` the time steps its lanes take as they take them (one add
+/// per step of the pool, its lanes in flight), so that whoever watches a long batch sees the
+/// runs in flight progress, not only the runs that ended. The runs a pool hands to
+/// [`simulate_with`] alone (another operator, an operator that cannot be factored) are not
+/// counted.
+pub fn run_pool_counting<M: Borrow<Model>>(
+    opts: PoolOptions,
     mut next: impl FnMut() -> Option<(usize, M)>,
     mut done: impl FnMut(usize, Result<Outcome, SolverError>),
+    steps: &AtomicU64,
 ) {
     let Some((index, first)) = next() else { return };
     let op = Operator::of(first.borrow());
@@ -187,7 +202,7 @@ pub fn run_pool<M: Borrow<Model>>(
     let mut pool =
         Pool { opts: PoolOptions { width: opts.width.max(1), ..opts }, op, fac: &fac, shared, lanes: Vec::new() };
     pool.admit(index, first, &mut done);
-    pool.run(&mut next, &mut done);
+    pool.run(&mut next, &mut done, steps);
 }
 
 /// What fixes a pool's operator (as [`same_operator`] compares it), and its integrator.
@@ -382,6 +397,7 @@ impl<'f, M: Borrow<Model>> Pool<'f, M> {
         &mut self,
         next: &mut impl FnMut() -> Option<(usize, M)>,
         done: &mut impl FnMut(usize, Result<Outcome, SolverError>),
+        steps: &AtomicU64,
     ) {
         let mut exhausted = false;
         loop {
@@ -398,7 +414,9 @@ impl<'f, M: Borrow<Model>> Pool<'f, M> {
             if self.lanes.is_empty() {
                 return;
             }
+            let stepped = self.lanes.len() as u64;
             self.step(done);
+            steps.fetch_add(stepped, Ordering::Relaxed);
         }
     }
 

@@ -401,3 +401,21 @@ fn runs_take_the_slots_of_lanes_failing_together_as_alone() {
         }
     }
 }
+
+/// The steps a counting pool reports are the steps its runs took: each run that ends its
+/// passage adds its own `solver.steps`, whatever pool it shared; a run refused at its static
+/// start adds none.
+#[test]
+fn a_counting_pool_counts_the_steps_its_lanes_take() {
+    let ms = models();
+    let one_operator = [0, 1, 2, 3, 4];
+    assert!(one_operator.iter().all(|&i| same_operator(&ms[0], &ms[i])));
+    let steps = AtomicU64::new(0);
+    let mut source = one_operator.iter().map(|&i| (i, &ms[i]));
+    let mut ok = Vec::new();
+    run_pool_counting(PoolOptions::new(3), || source.next(), |i, o| ok.push((i, o.is_ok())), &steps);
+    ok.sort();
+    assert_eq!(ok, [(0, true), (1, true), (2, true), (3, true), (4, false)]);
+    let taken: usize = [0, 1, 2, 3].iter().map(|&i| ms[i].solver.steps).sum();
+    assert_eq!(steps.load(Ordering::Relaxed), taken as u64);
+}
