@@ -65,7 +65,7 @@ pub use error::{InvalidField, SolverError};
 pub use model::time_step::{MAX_STEPS, MIN_TIME_STEP};
 pub use model::{Model, Output, Solver};
 pub use params::ModelParams;
-pub use run::batch::{PoolOptions, lane_width, run_group, run_group_with, run_pool};
+pub use run::batch::{PoolOptions, lane_width, run_group, run_group_with, run_pool, run_pool_counting};
 pub use run::envelope::Watch;
 pub use run::results::{Column, Results, SleeperResult, Value, VehicleResult, WheelResult, ZoneResult};
 pub use run::simulate::{Outcome, RunOptions, SolvePath, simulate, simulate_with, simulate_with_history};

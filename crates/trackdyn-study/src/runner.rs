@@ -372,7 +372,7 @@ impl Feed<'_> {
     fn serve(&self, opts: PoolOptions) {
         loop {
             let pooled = std::panic::catch_unwind(AssertUnwindSafe(|| {
-                batch::run_pool_counting(opts, || self.next(), |k, r| self.done(k, r), self.taken);
+                trackdyn_solver::run_pool_counting(opts, || self.next(), |k, r| self.done(k, r), self.taken);
             }));
             if pooled.is_ok() {
                 return;
