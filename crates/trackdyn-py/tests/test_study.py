@@ -40,6 +40,13 @@ def test_run_equals_the_commands_table_and_resumes(cli, tmp_path):
     assert "12 ok" in run_cli(cli, "summary", str(b)).stdout + run_cli(cli, "summary", str(b)).stderr
 
 
+def test_the_progress_line_counts_runs_and_time_steps(tmp_path, capsys):
+    trackdyn.run(SMOKE, tmp_path / "out", jobs=2)
+    line = capsys.readouterr().err.split("\r")[-1]
+    # The last line, with its newline: every run and every time step of the batch.
+    assert line.endswith(": 12/12 runs (0 already done), 0 failed, 100 % of the time steps\n"), repr(line)
+
+
 def test_a_dict_study_reads_relative_paths_from_the_current_directory(tmp_path, monkeypatch):
     monkeypatch.chdir(REPO)
     study = {

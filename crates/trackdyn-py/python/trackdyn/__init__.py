@@ -191,7 +191,8 @@ def run(
         study: a study file, or a study as a dict (see :func:`plan`).
         out: the output directory (created if needed).
         jobs: worker threads (default: the available cores; more are reduced to them).
-        progress: show a progress line on ``sys.stderr``.
+        progress: show a progress line on ``sys.stderr``: the runs done and failed, and the share
+            of the time steps taken (runs in flight included).
         retry_failed: run again the runs recorded as failed.
         shard: ``"K/N"``: run only shard K of N (combine shards with ``trackdyn merge``).
         set: overrides of the base model by dotted path (see :func:`simulate`).
