@@ -224,17 +224,29 @@ fn append(values: &mut Values, a: &ArrayRef) {
     }
 }
 
-/// A number as a short label: up to 6 significant digits, no trailing zeros.
-pub fn format_number(x: f64) -> String {
+/// `x` to `digits` significant digits (at least 1), no trailing zeros: fixed-point from 1e-3
+/// to 1e6, exponent form outside (`53.48`, `7.01677e-4`, `1.177e8`); 0 and non-finite values as
+/// Rust writes them.
+pub fn significant(x: f64, digits: usize) -> String {
     if x == 0.0 || !x.is_finite() {
         return x.to_string();
     }
-    let a = x.abs();
+    let trim = |s: &str| {
+        if s.contains('.') { s.trim_end_matches('0').trim_end_matches('.').to_string() } else { s.to_string() }
+    };
+    let (a, d) = (x.abs(), digits.max(1) as i64 - 1);
     if !(1e-3..1e6).contains(&a) {
-        return format!("{x:e}");
+        let s = format!("{x:.*e}", d as usize);
+        let (m, e) = s.split_once('e').unwrap_or((&s, "0"));
+        return format!("{}e{e}", trim(m));
     }
-    let s = format!("{:.*}", (5 - a.log10().floor() as i64).max(0) as usize, x);
-    if s.contains('.') { s.trim_end_matches('0').trim_end_matches('.').to_string() } else { s }
+    trim(&format!("{:.*}", (d - a.log10().floor() as i64).max(0) as usize, x))
+}
+
+/// A number as a short label: up to 6 significant digits, no trailing zeros.
+pub fn format_number(x: f64) -> String {
+    // In exponent form every digit, so that swept values stay apart as labels.
+    if x != 0.0 && x.is_finite() && !(1e-3..1e6).contains(&x.abs()) { format!("{x:e}") } else { significant(x, 6) }
 }
 
 /// A swept value stored as text (a JSON object, array or null: a model field swept over

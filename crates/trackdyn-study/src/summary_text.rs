@@ -5,7 +5,7 @@
 
 use serde_json::{Map, Value};
 
-use crate::columns::{format_number, swept_text};
+use crate::columns::{format_number, significant, swept_text};
 use crate::summary::{Extreme, Group, Summary};
 
 /// Rows of a tie listed by name; the others are counted.
@@ -58,15 +58,7 @@ fn place(m: &Map<String, Value>) -> String {
 /// A result to 6 significant digits (also in exponent form, where [`format_number`] keeps
 /// every digit so that swept values stay apart), `-` when not finite.
 fn number(x: f64) -> String {
-    if !x.is_finite() {
-        return "-".to_string();
-    }
-    if x == 0.0 || (1e-3..1e6).contains(&x.abs()) {
-        return format_number(x);
-    }
-    let s = format!("{x:.5e}");
-    let (m, e) = s.split_once('e').unwrap_or((&s, "0"));
-    format!("{}e{e}", m.trim_end_matches('0').trim_end_matches('.'))
+    if x.is_finite() { significant(x, 6) } else { "-".to_string() }
 }
 
 /// The cells of an extreme: its value and where (or `tie: N runs`).

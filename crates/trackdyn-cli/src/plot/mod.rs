@@ -60,18 +60,7 @@ pub fn quantity(unit: &str) -> &'static str {
 
 /// A number to 4 significant digits, no trailing zeros, for legends (`53.48`, `1.177e8`).
 pub fn short_number(x: f64) -> String {
-    if x == 0.0 || !x.is_finite() {
-        return x.to_string();
-    }
-    let a = x.abs();
-    if !(1e-3..1e6).contains(&a) {
-        let s = format!("{x:.3e}");
-        let (m, e) = s.split_once('e').unwrap_or((&s, "0"));
-        let m = if m.contains('.') { m.trim_end_matches('0').trim_end_matches('.') } else { m };
-        return format!("{m}e{e}");
-    }
-    let s = format!("{:.*}", (3 - a.log10().floor() as i64).max(0) as usize, x);
-    if s.contains('.') { s.trim_end_matches('0').trim_end_matches('.').to_string() } else { s }
+    trackdyn_study::columns::significant(x, 4)
 }
 
 /// A swept value stored as text, for a legend: JSON objects and arrays without quotes, their
