@@ -58,18 +58,15 @@ struct Row {
 /// in the key-value metadata. Result values are a made-up smooth function of the inputs; a
 /// failed run has nulls for its results.
 fn write_runs(path: &Path, rows: &[Row], study: Option<&serde_json::Value>) {
-    let field = |name: &str, t: DataType, nullable: bool, unit: &str| {
-        Field::new(name, t, nullable).with_metadata(HashMap::from([("unit".to_string(), unit.to_string())]))
-    };
     let schema = Arc::new(Schema::new(vec![
-        field("run_id", DataType::Utf8, false, ""),
-        field("status", DataType::Utf8, false, ""),
-        field("error", DataType::Utf8, true, ""),
-        field("train.speed", DataType::Float64, false, "m/s"),
-        field("track.pads.stiffness", DataType::Float64, false, "N/m"),
-        field("impact_factor", DataType::Float64, true, "1"),
-        field("contact_force_increase", DataType::Float64, true, "1"),
-        field("contact_force_max_n", DataType::Float64, true, "N"),
+        unit_field("run_id", DataType::Utf8, false, ""),
+        unit_field("status", DataType::Utf8, false, ""),
+        unit_field("error", DataType::Utf8, true, ""),
+        unit_field("train.speed", DataType::Float64, false, "m/s"),
+        unit_field("track.pads.stiffness", DataType::Float64, false, "N/m"),
+        unit_field("impact_factor", DataType::Float64, true, "1"),
+        unit_field("contact_force_increase", DataType::Float64, true, "1"),
+        unit_field("contact_force_max_n", DataType::Float64, true, "N"),
     ]));
     let result = |r: &Row, f: &dyn Fn(&Row) -> f64| r.ok.then(|| f(r));
     let cols: Vec<ArrayRef> = vec![
@@ -86,12 +83,22 @@ fn write_runs(path: &Path, rows: &[Row], study: Option<&serde_json::Value>) {
         Arc::new(Float64Array::from(rows.iter().map(|r| result(r, &|r| 0.1 + 2e-3 * r.speed)).collect::<Vec<_>>())),
         Arc::new(Float64Array::from(rows.iter().map(|r| result(r, &|r| 1e5 + 500.0 * r.speed)).collect::<Vec<_>>())),
     ];
-    let batch = RecordBatch::try_new(schema.clone(), cols).unwrap();
     let mut kv = vec![KeyValue::new("trackdyn.version".to_string(), "0.1.0".to_string())];
     if let Some(s) = study {
         kv.push(KeyValue::new("trackdyn.study".to_string(), s.to_string()));
     }
-    let props = WriterProperties::builder().set_key_value_metadata(Some(kv)).build();
+    write_parquet(path, schema, cols, Some(kv));
+}
+
+/// A field with its `unit` in the metadata, as `trackdyn run` writes every field.
+fn unit_field(name: &str, t: DataType, nullable: bool, unit: &str) -> Field {
+    Field::new(name, t, nullable).with_metadata(HashMap::from([("unit".to_string(), unit.to_string())]))
+}
+
+/// Write `cols` under `schema` as one Parquet file, with the key-value metadata `kv`.
+fn write_parquet(path: &Path, schema: Arc<Schema>, cols: Vec<ArrayRef>, kv: Option<Vec<KeyValue>>) {
+    let batch = RecordBatch::try_new(schema.clone(), cols).unwrap();
+    let props = WriterProperties::builder().set_key_value_metadata(kv).build();
     let mut w = ArrowWriter::try_new(std::fs::File::create(path).unwrap(), schema, Some(props)).unwrap();
     w.write(&batch).unwrap();
     w.close().unwrap();
@@ -376,15 +383,12 @@ fn plot_refuses_a_line_with_several_y_at_one_x() {
 /// A sweep of a parameter whose values are objects (a ballasted track's `track.sleepers`
 /// against none: JSON text and null, as `trackdyn run` stores them) at five speeds each.
 fn write_object_parameter_runs(path: &Path) {
-    let field = |name: &str, t: DataType, nullable: bool, unit: &str| {
-        Field::new(name, t, nullable).with_metadata(HashMap::from([("unit".to_string(), unit.to_string())]))
-    };
     let schema = Arc::new(Schema::new(vec![
-        field("run_id", DataType::Utf8, false, ""),
-        field("status", DataType::Utf8, false, ""),
-        field("track.sleepers", DataType::Utf8, true, ""),
-        field("train.speed", DataType::Float64, false, "m/s"),
-        field("impact_factor", DataType::Float64, true, "1"),
+        unit_field("run_id", DataType::Utf8, false, ""),
+        unit_field("status", DataType::Utf8, false, ""),
+        unit_field("track.sleepers", DataType::Utf8, true, ""),
+        unit_field("train.speed", DataType::Float64, false, "m/s"),
+        unit_field("impact_factor", DataType::Float64, true, "1"),
     ]));
     let sleepers = r#"{"mass":300.0,"ballast":{"stiffness":1.32e8,"damping":3.0e4}}"#;
     let rows: Vec<(Option<&str>, f64)> =
@@ -398,10 +402,7 @@ fn write_object_parameter_runs(path: &Path) {
             rows.iter().map(|r| 0.05 + 1e-3 * r.1 + if r.0.is_some() { 0.02 } else { 0.0 }),
         )),
     ];
-    let batch = RecordBatch::try_new(schema.clone(), cols).unwrap();
-    let mut w = ArrowWriter::try_new(std::fs::File::create(path).unwrap(), schema, None).unwrap();
-    w.write(&batch).unwrap();
-    w.close().unwrap();
+    write_parquet(path, schema, cols, None);
 }
 
 #[test]
