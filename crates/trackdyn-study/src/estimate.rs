@@ -21,6 +21,7 @@ use serde::Serialize;
 use crate::runner::queue::{Queues, Task};
 use crate::runner::{Entry, plan_entry, plan_groups};
 use crate::sweep::Study;
+use trackdyn_solver::run::batch::OperatorKey;
 
 /// Measured costs: CPU seconds per time step and per track DOF of a run, by the number of
 /// runs stepped together in its lane group, and per run and DOF for its set-up.
@@ -159,7 +160,7 @@ pub fn estimate(study: &Study, indices: &[usize], lane_width: usize, threads: us
     let keyed: Vec<_> = entries.iter().map(|e| (e.cost, e.key)).collect();
     let groups = plan_groups(&keyed, lane_width.max(1)).into_iter().filter(|g| entries[g[0]].key.is_some()).count();
     let threads = threads.max(1);
-    let (cpu_s, wall_s) = play_out(&entries, lane_width.max(1), threads, cost);
+    let (cpu_s, wall_s) = play_out(&entries, &keyed, lane_width.max(1), threads, cost);
     let valid: Vec<usize> = (0..entries.len()).filter(|&k| entries[k].key.is_some()).collect();
     let mut steps: Vec<u64> = valid.iter().map(|&k| entries[k].steps).collect();
     steps.sort_unstable();
@@ -190,15 +191,20 @@ pub fn estimate(study: &Study, indices: &[usize], lane_width: usize, threads: us
 }
 
 /// The runner's schedule played out on the estimated costs: (CPU, wall) time \[s\] of
-/// `entries` on `threads` workers with pools of `width` lanes. The workers take their tasks
+/// `entries` (`keyed`: their costs and operator keys, as the runner queues them) on `threads` workers with pools of `width` lanes. The workers take their tasks
 /// from the runner's own queues ([`Queues`]: a run without an operator alone, or a queue to
 /// serve), a pool admits its queue's next run whenever a lane is free (the run's set-up on the
 /// worker's clock) and steps its lanes at the cost of its occupancy until one retires. The
 /// worker whose clock is earliest acts first, so the queues hand out their runs in the order
 /// the runner's workers would ask for them.
-fn play_out(entries: &[Entry], width: usize, threads: usize, cost: &CostModel) -> (f64, f64) {
-    let keyed: Vec<_> = entries.iter().map(|e| (e.cost, e.key)).collect();
-    let queues = Queues::new(&keyed);
+fn play_out(
+    entries: &[Entry],
+    keyed: &[(f64, Option<OperatorKey>)],
+    width: usize,
+    threads: usize,
+    cost: &CostModel,
+) -> (f64, f64) {
+    let queues = Queues::new(keyed);
     let mut workers: Vec<Worker> = (0..threads).map(|_| Worker::default()).collect();
     let mut cpu = 0.0;
     while let Some(w) = workers.iter_mut().filter(|w| !w.done).min_by(|a, b| a.clock.total_cmp(&b.clock)) {
