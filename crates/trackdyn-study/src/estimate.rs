@@ -17,11 +17,11 @@
 
 use rayon::prelude::*;
 use serde::Serialize;
+use trackdyn_solver::run::batch::OperatorKey;
 
 use crate::runner::queue::{Queues, Task};
 use crate::runner::{Entry, plan_entry, plan_groups};
 use crate::sweep::Study;
-use trackdyn_solver::run::batch::OperatorKey;
 
 /// Measured costs: CPU seconds per time step and per track DOF of a run, by the number of
 /// runs stepped together in its lane group, and per run and DOF for its set-up.
