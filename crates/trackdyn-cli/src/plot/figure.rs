@@ -29,6 +29,7 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
+use super::bitmap::Bitmap;
 use super::{decimate, font, style};
 use trackdyn_study::columns::format_number;
 
@@ -178,7 +179,7 @@ pub fn render(fig: &Figure, path: &Path, size: (u32, u32), inputs: &[&Path]) -> 
         Format::Png => {
             let mut buf = vec![0u8; w as usize * h as usize * 3];
             {
-                let root = BitMapBackend::with_buffer(&mut buf, (w, h)).into_drawing_area();
+                let root = Bitmap(BitMapBackend::with_buffer(&mut buf, (w, h))).into_drawing_area();
                 draw(fig, &root, Format::Png).map_err(|e| anyhow!("drawing the figure: {e}"))?;
                 root.present().map_err(|e| anyhow!("drawing the figure: {e}"))?;
             }

@@ -6,6 +6,7 @@
 //! the [`resonance`] speeds); [`figure::render`] draws it with plotters into PNG or SVG with
 //! the embedded [`font`]. Nothing here touches the solver's internals.
 
+pub mod bitmap;
 pub mod decimate;
 pub mod figure;
 pub mod font;
