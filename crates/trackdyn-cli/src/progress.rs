@@ -10,20 +10,25 @@
 //! runs: the runner starts the longest runs first, so a count of runs would make the early ETA
 //! far too long; and the steps counted are those the lane pools have taken, runs in flight
 //! included (the runs that ended, where more), so that the long runs in flight count as they
-//! go. The lines come every [`LINE_INTERVAL`] while runs are in flight, not only as runs end.
+//! go. The ETA follows the runner's schedule as the plan plays it out ([`Forecast`]): a batch
+//! whose longest runs end alone on one thread takes its last time steps far slower than its
+//! first, which a rate of time steps would not foresee. The lines come every
+//! [`LINE_INTERVAL`] while runs are in flight, not only as runs end.
 //! With nothing left to run it is not drawn at all.
 
 use std::io::IsTerminal;
 use std::time::{Duration, Instant};
 
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use trackdyn_study::estimate::Forecast;
 use trackdyn_study::{Batch, Progress};
 
 /// Interval of the summary lines when stderr is not a terminal.
 pub const LINE_INTERVAL: Duration = Duration::from_secs(10);
 
 /// The bar's line: the label fills what is left of the width and is cut first.
-const TEMPLATE: &str = "{wide_msg} {elapsed_precise} {bar:16} {prefix} ETA {eta_precise}";
+/// The prefix holds the runs' counts and the ETA ([`Count::bar_text`]).
+const TEMPLATE: &str = "{wide_msg} {elapsed_precise} {bar:16} {prefix}";
 
 /// The progress display of `trackdyn run`.
 pub enum Reporter {
@@ -68,13 +73,16 @@ pub struct Count {
     pub steps_taken: u64,
     /// When the batch started.
     pub start: Instant,
+    /// The runner's schedule of the batch, played out.
+    pub forecast: Forecast,
 }
 
 impl Count {
     fn new(batch: &Batch) -> Count {
         let runs = batch.total.saturating_sub(batch.done);
         let steps = batch.steps.iter().sum();
-        Count { runs, done: 0, failed: 0, steps, steps_done: 0, steps_taken: 0, start: Instant::now() }
+        let forecast = batch.forecast.clone();
+        Count { runs, done: 0, failed: 0, steps, steps_done: 0, steps_taken: 0, start: Instant::now(), forecast }
     }
 
     fn advance(&mut self, ok: bool, steps: u64) {
@@ -95,11 +103,26 @@ impl Count {
         self.steps_done.max(self.steps_taken).min(self.steps)
     }
 
-    /// Seconds left at the rate of the time steps done so far; `None` before any.
+    /// Seconds left: the schedule's time left at the pace the batch has kept against it
+    /// ([`Forecast::eta_s`]), or without a forecast the time steps left at the rate of those
+    /// done so far; `None` before any.
     pub fn eta_s(&self) -> Option<f64> {
         let elapsed = self.start.elapsed().as_secs_f64();
         let done = self.progress();
-        (done > 0).then(|| self.steps.saturating_sub(done) as f64 * elapsed / done as f64)
+        if done == 0 {
+            return None;
+        }
+        let at_rate = || self.steps.saturating_sub(done) as f64 * elapsed / done as f64;
+        Some(self.forecast.eta_s(done, elapsed).unwrap_or_else(at_rate))
+    }
+
+    /// The bar's counts and ETA, e.g. `3/6 runs, 0 failed ETA 00:01:05` (`?` before any step).
+    pub fn bar_text(&self) -> String {
+        let eta = self.eta_s().map_or("?".to_string(), |s| {
+            let s = s.round() as u64;
+            format!("{:02}:{:02}:{:02}", s / 3600, s / 60 % 60, s % 60)
+        });
+        format!("{} ETA {eta}", self.runs_text())
     }
 }
 
@@ -120,7 +143,7 @@ pub fn batch_label(label: &str, batch: &Batch) -> String {
 impl Reporter {
     /// A bar or lines, by whether stderr is a terminal; nothing when `quiet`.
     pub fn new(label: &str, quiet: bool) -> Reporter {
-        let empty = Batch { total: 0, done: 0, round: 0, steps: &[] };
+        let empty = Batch { total: 0, done: 0, round: 0, steps: &[], forecast: &Forecast::NONE };
         if quiet {
             Reporter::Quiet
         } else if draws_bar(std::io::stderr().is_terminal(), std::env::var("TERM").ok().as_deref()) {
@@ -143,7 +166,7 @@ impl Progress for Reporter {
                     if *draws && count.runs > 0 { ProgressDrawTarget::stderr() } else { ProgressDrawTarget::hidden() };
                 bar.set_draw_target(target);
                 bar.set_message(batch_label(label, batch));
-                bar.set_prefix(count.runs_text());
+                bar.set_prefix(count.bar_text());
                 bar.set_length(count.steps.max(1));
                 bar.reset();
                 bar.enable_steady_tick(Duration::from_secs(1));
@@ -161,7 +184,7 @@ impl Progress for Reporter {
         match self {
             Reporter::Bar { bar, count, .. } => {
                 count.advance(ok, steps);
-                bar.set_prefix(count.runs_text());
+                bar.set_prefix(count.bar_text());
                 bar.set_position(count.progress());
             }
             Reporter::Lines { count, .. } => count.advance(ok, steps),
@@ -174,6 +197,7 @@ impl Progress for Reporter {
         match self {
             Reporter::Bar { bar, count, .. } => {
                 count.steps_taken = steps_taken;
+                bar.set_prefix(count.bar_text());
                 bar.set_position(count.progress());
             }
             Reporter::Lines { count, .. } => count.steps_taken = steps_taken,
@@ -227,8 +251,10 @@ mod tests {
     }
 
     fn batch(total: usize, done: usize, round: u32, steps: &[u64]) -> Batch<'_> {
-        Batch { total, done, round, steps }
+        Batch { total, done, round, steps, forecast: &NO_FORECAST }
     }
+
+    static NO_FORECAST: Forecast = Forecast::NONE;
 
     #[test]
     fn the_bar_counts_this_batch_only_and_its_label_does_not_pile_up() {
@@ -238,13 +264,13 @@ mod tests {
         let Reporter::Bar { bar: b, .. } = &r else { unreachable!() };
         assert_eq!((b.position(), b.length()), (100, Some(300)));
         assert_eq!(b.message(), "fig67: 3 runs (7 of 10 done before)");
-        assert_eq!(b.prefix(), "1/3 runs, 0 failed");
+        assert!(b.prefix().starts_with("1/3 runs, 0 failed ETA "), "{}", b.prefix());
         // The next batch (a refine round) replaces the label; nothing is appended to it.
         r.start(&batch(16, 10, 2, &[50; 6]));
         r.advance(false, 50);
         let Reporter::Bar { bar: b, .. } = &r else { unreachable!() };
         assert_eq!(b.message(), "refine round 2: 6 runs (fig67)");
-        assert_eq!(b.prefix(), "1/6 runs, 1 failed");
+        assert!(b.prefix().starts_with("1/6 runs, 1 failed ETA "), "{}", b.prefix());
         assert_eq!((b.position(), b.length()), (50, Some(300)));
     }
 
@@ -265,6 +291,25 @@ mod tests {
         c.advance(true, 900);
         let eta = c.eta_s().unwrap();
         assert!((eta - 1.0).abs() < 0.01, "{eta}");
+    }
+
+    #[test]
+    fn the_eta_follows_the_forecast_schedule() {
+        // A schedule whose pools take 200 run-steps in its first second (two lanes of a
+        // short run and a long one), then the long run's last 900 alone in 9 s: 1 s in, with
+        // 200 taken, 9 s are left, not the 4.5 s the rate so far would give; a batch twice as
+        // slow as the schedule (200 taken in 2 s) has 18 s left.
+        let forecast = Forecast::of_moves(&[(0.0, 1.0, 200), (1.0, 10.0, 900)]);
+        let batch = Batch { total: 2, done: 0, round: 0, steps: &[1000, 100], forecast: &forecast };
+        let mut c = Count::new(&batch);
+        c.start = Instant::now() - Duration::from_secs(1);
+        c.steps_taken = 200;
+        let eta = c.eta_s().unwrap();
+        assert!((eta - 9.0).abs() < 0.05, "{eta}");
+        c.start = Instant::now() - Duration::from_secs(2);
+        let eta = c.eta_s().unwrap();
+        assert!((eta - 18.0).abs() < 0.1, "{eta}");
+        assert!(c.bar_text().starts_with("0/2 runs, 0 failed ETA 00:00:1"), "{}", c.bar_text());
     }
 
     #[test]

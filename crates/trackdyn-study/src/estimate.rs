@@ -4,7 +4,8 @@
 //! number of threads, by playing out the runner's schedule ([`crate::runner`]): its workers
 //! take the runs from its own queues, one per track operator, into lane pools that admit the
 //! next run as a lane frees up, each step priced at the pool's occupancy. Runs far longer than
-//! the others are named, since they decide the wall time.
+//! the others are named, since they decide the wall time. The same schedule, as the run-steps
+//! its pools take against its time ([`Forecast`]), gives a running batch its ETA.
 //!
 //! The cost of a run-step is proportional to the track's DOFs (docs/performance.md: linear in
 //! track length) and depends on how many runs share the passes over the operator's factor; the
@@ -19,8 +20,8 @@ use rayon::prelude::*;
 use serde::Serialize;
 use trackdyn_solver::run::batch::OperatorKey;
 
+use crate::runner::entry::{Entry, plan_entry, plan_groups};
 use crate::runner::queue::{Queues, Task};
-use crate::runner::{Entry, plan_entry, plan_groups};
 use crate::sweep::Study;
 
 /// Measured costs: CPU seconds per time step and per track DOF of a run, by the number of
@@ -160,7 +161,7 @@ pub fn estimate(study: &Study, indices: &[usize], lane_width: usize, threads: us
     let keyed: Vec<_> = entries.iter().map(|e| (e.cost, e.key)).collect();
     let groups = plan_groups(&keyed, lane_width.max(1)).into_iter().filter(|g| entries[g[0]].key.is_some()).count();
     let threads = threads.max(1);
-    let (cpu_s, wall_s) = play_out(&entries, &keyed, lane_width.max(1), threads, cost);
+    let Schedule { cpu_s, wall_s, .. } = play_out(&entries, &keyed, lane_width.max(1), threads, cost);
     let valid: Vec<usize> = (0..entries.len()).filter(|&k| entries[k].key.is_some()).collect();
     let mut steps: Vec<u64> = valid.iter().map(|&k| entries[k].steps).collect();
     steps.sort_unstable();
@@ -190,29 +191,115 @@ pub fn estimate(study: &Study, indices: &[usize], lane_width: usize, threads: us
     }
 }
 
-/// The runner's schedule played out on the estimated costs: (CPU, wall) time \[s\] of
-/// `entries` (`keyed`: their costs and operator keys, as the runner queues them) on `threads` workers with pools of `width` lanes. The workers take their tasks
-/// from the runner's own queues ([`Queues`]: a run without an operator alone, or a queue to
-/// serve), a pool admits its queue's next run whenever a lane is free (the run's set-up on the
-/// worker's clock) and steps its lanes at the cost of its occupancy until one retires. The
-/// worker whose clock is earliest acts first, so the queues hand out their runs in the order
-/// the runner's workers would ask for them.
+/// The runner's schedule played out on the estimated costs: the CPU and wall time of
+/// `entries` (`keyed`: their costs and operator keys, as the runner queues them) on `threads`
+/// workers with pools of `width` lanes, and its progress. The workers take their tasks from the
+/// runner's own queues ([`Queues`]: a run without an operator alone, or a queue to serve), a
+/// pool admits its queue's next run whenever a lane is free (the run's set-up on the worker's
+/// clock) and steps its lanes at the cost of its occupancy until one retires. The worker whose
+/// clock is earliest acts first, so the queues hand out their runs in the order the runner's
+/// workers would ask for them.
 fn play_out(
     entries: &[Entry],
     keyed: &[(f64, Option<OperatorKey>)],
     width: usize,
     threads: usize,
     cost: &CostModel,
-) -> (f64, f64) {
+) -> Schedule {
     let queues = Queues::new(keyed);
     let mut workers: Vec<Worker> = (0..threads).map(|_| Worker::default()).collect();
     let mut cpu = 0.0;
+    let mut spans = Vec::new();
     while let Some(w) = workers.iter_mut().filter(|w| !w.done).min_by(|a, b| a.clock.total_cmp(&b.clock)) {
-        let spent = w.act(&queues, entries, width, cost);
+        let (spent, run_steps) = w.act(&queues, entries, width, cost);
+        if run_steps > 0 {
+            spans.push((w.clock, w.clock + spent, run_steps));
+        }
         w.clock += spent;
         cpu += spent;
     }
-    (cpu, workers.iter().map(|w| w.clock).fold(0.0, f64::max))
+    let wall_s = workers.iter().map(|w| w.clock).fold(0.0, f64::max);
+    Schedule { cpu_s: cpu, wall_s, forecast: Forecast::of_moves(&spans) }
+}
+
+/// What [`play_out`] gives.
+struct Schedule {
+    cpu_s: f64,
+    wall_s: f64,
+    forecast: Forecast,
+}
+
+/// The progress of a played-out schedule: the run-steps its pools have taken against its time,
+/// for an ETA that knows the schedule's shape. A batch whose long runs end alone takes its
+/// last run-steps far slower than its first (one lane on one thread, against full pools on
+/// every thread), so the time left is not the run-steps left at the rate so far.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Forecast {
+    /// (time \[s\], run-steps taken by then), both increasing, from (0, 0); empty for a batch
+    /// without steps.
+    points: Vec<(f64, f64)>,
+}
+
+impl Forecast {
+    /// No forecast (an ETA falls back on the rate of the time steps so far).
+    pub const NONE: Forecast = Forecast { points: Vec::new() };
+
+    /// The forecast of the runs a runner is about to run, as [`estimate`] plays them out.
+    pub(crate) fn of_entries(entries: &[Entry], width: usize, threads: usize, cost: &CostModel) -> Forecast {
+        let keyed: Vec<_> = entries.iter().map(|e| (e.cost, e.key)).collect();
+        play_out(entries, &keyed, width.max(1), threads.max(1), cost).forecast
+    }
+
+    /// The curve of the moves `spans` of a schedule's workers (start \[s\], end \[s\],
+    /// run-steps taken at an even pace between them; all at once at a move of no time), in any
+    /// order.
+    pub fn of_moves(spans: &[(f64, f64, u64)]) -> Forecast {
+        if spans.is_empty() {
+            return Forecast::default();
+        }
+        // (time, change of the pace [run-steps/s], run-steps taken at once)
+        let mut events: Vec<(f64, f64, f64)> = Vec::with_capacity(2 * spans.len());
+        for &(a, b, n) in spans {
+            if b > a {
+                let pace = n as f64 / (b - a);
+                events.extend([(a, pace, 0.0), (b, -pace, 0.0)]);
+            } else {
+                events.push((a, 0.0, n as f64));
+            }
+        }
+        events.sort_by(|x, y| x.0.total_cmp(&y.0));
+        let (mut t, mut pace, mut taken) = (0.0, 0.0, 0.0);
+        let mut points = vec![(0.0, 0.0)];
+        for (at, change, jump) in events {
+            taken += pace * (at - t) + jump;
+            (t, pace) = (at, pace + change);
+            points.push((t, taken));
+        }
+        Forecast { points }
+    }
+
+    /// The schedule's time when it had taken `run_steps` \[s\]: interpolated along the curve,
+    /// its end beyond it.
+    fn time_at(&self, run_steps: f64) -> f64 {
+        let Some(k) = self.points.iter().position(|p| p.1 >= run_steps) else {
+            return self.points.last().map_or(0.0, |p| p.0);
+        };
+        if k == 0 {
+            return 0.0;
+        }
+        let ((t0, s0), (t1, s1)) = (self.points[k - 1], self.points[k]);
+        if s1 > s0 { t0 + (t1 - t0) * (run_steps - s0) / (s1 - s0) } else { t1 }
+    }
+
+    /// The seconds left of a batch that has taken `run_steps` in `elapsed_s`: the schedule's
+    /// time left from where it had taken as many, at the pace the batch has kept against it
+    /// (`elapsed_s` over the schedule's time there). `None` while the schedule had taken none
+    /// by then (nothing to compare the pace with) or for a batch without steps.
+    pub fn eta_s(&self, run_steps: u64, elapsed_s: f64) -> Option<f64> {
+        let end = self.points.last()?.0;
+        let at = self.time_at(run_steps as f64);
+        (at > 0.0).then(|| (end - at).max(0.0) * elapsed_s / at)
+    }
 }
 
 /// A worker of [`play_out`]: its clock \[s\], the queue it serves and its pool's lanes (run,
@@ -231,15 +318,15 @@ struct Worker {
 impl Worker {
     /// The worker's next move, as the runner's worker makes it: take a task, or admit a run
     /// into a free lane of its pool, or step the pool until a lane retires, or leave an empty
-    /// queue. Returns the CPU time it spent \[s\].
-    fn act(&mut self, queues: &Queues, entries: &[Entry], width: usize, cost: &CostModel) -> f64 {
+    /// queue. Returns the CPU time it spent \[s\] and the run-steps its lanes took.
+    fn act(&mut self, queues: &Queues, entries: &[Entry], width: usize, cost: &CostModel) -> (f64, u64) {
         let Some(q) = self.serving else {
             match queues.take() {
                 None => self.done = true,
-                Some(Task::Alone(k)) => return set_up(&entries[k], cost),
+                Some(Task::Alone(k)) => return (set_up(&entries[k], cost), 0),
                 Some(Task::Serve(q)) => (self.serving, self.exhausted) = (Some(q), false),
             }
-            return 0.0;
+            return (0.0, 0);
         };
         // One run admitted per move: while it is set up, the other workers draw from the
         // queues too (two workers starting on one queue share its runs).
@@ -247,7 +334,7 @@ impl Worker {
             match queues.pop(q) {
                 Some(k) => {
                     self.lanes.push((k, entries[k].steps));
-                    return set_up(&entries[k], cost);
+                    return (set_up(&entries[k], cost), 0);
                 }
                 None => self.exhausted = true,
             }
@@ -255,7 +342,7 @@ impl Worker {
         let Some(steps) = self.lanes.iter().map(|l| l.1).min() else {
             queues.leave(q);
             self.serving = None;
-            return 0.0;
+            return (0.0, 0);
         };
         let n = self.lanes.len();
         let spent = steps as f64 * self.lanes.iter().map(|&(k, _)| cost.step_s(&entries[k], n)).sum::<f64>();
@@ -263,7 +350,7 @@ impl Worker {
             lane.1 -= steps;
         }
         self.lanes.retain(|l| l.1 > 0);
-        spent
+        (spent, steps * n as u64)
     }
 }
 
@@ -442,6 +529,41 @@ mod tests {
         assert!(close(e1.cpu_s, one) && close(e1.wall_s, one), "{e1:?}: {one}");
         // Two pools of two lanes cost more CPU than one of four, and end sooner.
         assert!(e2.cpu_s > e1.cpu_s && e2.wall_s < e1.wall_s);
+    }
+
+    /// Two runs of one operator (20 and 40 m/s, so S0 ≈ 2·S1 steps) on one thread, without
+    /// set-up costs: one pool steps both lanes until the shorter ends, at 2·dof·c₂ s a step,
+    /// then the longer alone at dof·c₁ s a step, three times slower per run-step. The forecast's ETA where the pool has
+    /// taken the 2·S1 run-steps of its first phase is the second phase's time, scaled by the
+    /// batch's pace against the schedule (here twice as slow); a rate of run-steps would
+    /// promise the rest at the first phase's pace.
+    #[test]
+    fn the_forecast_foresees_a_run_ending_alone() {
+        let s = study(&[20.0, 40.0]);
+        let c = [3e-6, 1e-6, 1e-6, 1e-6];
+        let cost = CostModel { per_dof_step: c, ..CostModel::ZERO };
+        let entries: Vec<Entry> = s.runs.iter().map(plan_entry).collect();
+        let (s0, s1) = (entries[0].steps as f64, entries[1].steps as f64);
+        let dof = entries[0].cost / s0;
+        assert!(s0 > s1 && s1 > 0.0, "{s0} {s1}");
+        let f = Forecast::of_entries(&entries, 8, 1, &cost);
+        let first = s1 * 2.0 * dof * c[1];
+        let end = first + (s0 - s1) * dof * c[0];
+        let close = |a: f64, b: f64| (a / b - 1.0).abs() < 1e-9;
+        assert!(close(f.time_at(2.0 * s1), first), "{f:?}");
+        assert!(close(f.time_at(s0 + s1), end), "{f:?}");
+        // Halfway through the first phase: the schedule's time there, and twice the time
+        // left at a pace twice as slow.
+        let mid = 0.5 * s1 * 2.0 * dof * c[1];
+        assert!(close(f.time_at(s1), mid));
+        let eta = f.eta_s(s1 as u64, 2.0 * mid).expect("an eta");
+        assert!(close(eta, 2.0 * (end - mid)), "{eta} against {}", 2.0 * (end - mid));
+        let at_rate = s0 * 2.0 * mid / s1;
+        assert!(eta > 1.5 * at_rate, "{eta} against the rate's {at_rate}");
+        // Before any step there is nothing to scale by; past the end, nothing is left.
+        assert_eq!(f.eta_s(0, 1.0), None);
+        assert_eq!(f.eta_s((s0 + s1) as u64, 5.0), Some(0.0));
+        assert_eq!(Forecast::NONE.eta_s(10, 1.0), None);
     }
 
     /// One run of `vehicles` (and `contact`, if any) on the 6 m rail of [`study`], at 40 m/s.

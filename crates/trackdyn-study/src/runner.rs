@@ -33,13 +33,18 @@ use trackdyn_solver::linalg::lanes::SimdLevel;
 use trackdyn_solver::run::batch::{self, OperatorKey, PoolOptions};
 use trackdyn_solver::{Model, Outcome, Results, SolverError, Watch, simulate_with};
 
+use crate::estimate::{COST, Forecast};
 use crate::outdir::{DirError, OutDir, part_metadata, table_metadata};
 use crate::run::Run;
 use crate::shard::Shard;
 use crate::sweep::Study;
 use crate::table::{RunRecord, Status, Store, TableError, encode_part, write_runs};
 
+pub(crate) mod entry;
 pub(crate) mod queue;
+
+pub use entry::cost;
+use entry::{Entry, plan_entry};
 use queue::{Queues, Task};
 
 /// Errors of a batch (not of its runs: those are rows).
@@ -118,6 +123,9 @@ pub struct Batch<'a> {
     /// The time steps of each run to run now (0 for a run whose model does not validate: it
     /// fails at once), the measure of how much of the batch is done.
     pub steps: &'a [u64],
+    /// The runner's schedule of these runs played out at the development machine's costs
+    /// ([`crate::estimate`]), for an ETA that foresees a tail of long runs stepped alone.
+    pub forecast: &'a Forecast,
 }
 
 /// Told about the batch as it goes (called on the calling thread only).
@@ -206,71 +214,6 @@ pub fn execute(run: &Run, watch: Watch) -> (Result<Results, String>, f64) {
     }))
     .unwrap_or_else(|p| Err(panic_message(p)));
     (r, t0.elapsed().as_secs_f64())
-}
-
-/// Estimated cost of a run [steps × DOFs]: its model is validated (a small part of a run); 0
-/// for one that does not validate (it fails at once).
-pub fn cost(run: &Run) -> f64 {
-    plan_entry(run).cost
-}
-
-/// What the runner knows of a run before running it.
-#[derive(Debug, Clone, Copy)]
-pub(crate) struct Entry {
-    /// Its cost ([`cost`]).
-    pub(crate) cost: f64,
-    /// The key of its track operator (`None` if it does not validate).
-    pub(crate) key: Option<OperatorKey>,
-    /// Its time steps (0 if it does not validate).
-    pub(crate) steps: u64,
-    /// Its wheels that carry a mass (each coupled to the track at every step).
-    pub(crate) wheels: u32,
-    /// Its wheels on a contact spring (their contact law solved by Newton's method).
-    pub(crate) springs: u32,
-    /// Its moving forces (wheels without a mass: HSLM axles, the report's moving force).
-    pub(crate) forces: u32,
-}
-
-pub(crate) fn plan_entry(run: &Run) -> Entry {
-    std::panic::catch_unwind(AssertUnwindSafe(|| {
-        let model = run.params.validate().ok()?;
-        let steps = model.solver().steps();
-        let cost = steps as f64 * model.track().ndof() as f64;
-        let sys = model.train().system();
-        let count = |f: &dyn Fn(usize) -> bool| (0..sys.nw).filter(|&j| f(j)).count() as u32;
-        let wheels = count(&|j| sys.wheel_mass(j) > 0.0);
-        let springs = count(&|j| sys.contact_body[j].is_some());
-        let key = Some(batch::operator_key(&model));
-        Some(Entry { cost, key, steps: steps as u64, wheels, springs, forces: sys.nw as u32 - wheels })
-    }))
-    .ok()
-    .flatten()
-    .unwrap_or(Entry { cost: 0.0, key: None, steps: 0, wheels: 0, springs: 0, forces: 0 })
-}
-
-/// Split `entries` (cost, operator key; one per pending run) into groups of at most `width`
-/// runs with the same key: walking the runs longest first, each joins the open group of its
-/// key, or opens one when there is none or it is full. The groups come out in the order of
-/// their longest runs; a run without a key is a group of its own.
-pub(crate) fn plan_groups(entries: &[(f64, Option<OperatorKey>)], width: usize) -> Vec<Vec<usize>> {
-    let mut order: Vec<usize> = (0..entries.len()).collect();
-    order.sort_by(|&a, &b| entries[b].0.total_cmp(&entries[a].0));
-    let mut groups: Vec<Vec<usize>> = Vec::new();
-    let mut open: std::collections::HashMap<OperatorKey, usize> = std::collections::HashMap::new();
-    for k in order {
-        let Some(key) = entries[k].1 else {
-            groups.push(vec![k]);
-            continue;
-        };
-        match open.get(&key) {
-            Some(&g) if groups[g].len() < width => groups[g].push(k),
-            _ => {
-                open.insert(key, groups.len());
-                groups.push(vec![k]);
-            }
-        }
-    }
-    groups
 }
 
 /// Load the records of a directory's part files. A part whose bytes fail the digest in its
@@ -496,7 +439,8 @@ pub fn run_study(
     let entries: Vec<Entry> = pool.install(|| pending.par_iter().map(|&i| plan_entry(&study.runs[i])).collect());
     let steps: Vec<u64> = entries.iter().map(|e| e.steps).collect();
     let round = pending.iter().map(|&i| study.runs[i].round).max().unwrap_or(0);
-    progress.start(&Batch { total: selected.len(), done: skipped, round, steps: &steps });
+    let forecast = Forecast::of_entries(&entries, opts.lane_width(), pool.current_num_threads(), &COST);
+    progress.start(&Batch { total: selected.len(), done: skipped, round, steps: &steps, forecast: &forecast });
     let taken = AtomicU64::new(0);
     let steps_of = pending.iter().copied().zip(steps.iter().copied()).collect();
     let mut tracker = Tracker { progress, steps: steps_of, taken: &taken };
