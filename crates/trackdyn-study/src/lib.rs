@@ -41,6 +41,7 @@ pub mod summary;
 pub mod summary_text;
 pub mod sweep;
 pub mod table;
+pub mod tally;
 #[cfg(test)]
 mod test_model;
 

@@ -191,8 +191,9 @@ def run(
         study: a study file, or a study as a dict (see :func:`plan`).
         out: the output directory (created if needed).
         jobs: worker threads (default: the available cores; more are reduced to them).
-        progress: show a progress line on ``sys.stderr``: the runs done and failed, and the share
-            of the time steps taken (runs in flight included).
+        progress: show a progress line on ``sys.stderr``: the runs done and failed, the share
+            of the time steps taken (runs in flight included) and the time left, as the runner's
+            schedule foresees it (the schedule ``plan`` plays out, at the pace kept so far).
         retry_failed: run again the runs recorded as failed.
         shard: ``"K/N"``: run only shard K of N (combine shards with ``trackdyn merge``).
         set: overrides of the base model by dotted path (see :func:`simulate`).
