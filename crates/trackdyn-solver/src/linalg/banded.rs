@@ -250,9 +250,9 @@ impl SparseRows {
 /// substitution ([`BandedLdlt::solve_lanes`]) walks the rows in segments of one reach
 /// (`Segment`) and leaves out the terms of the entries beyond: exact zeros, whose products
 /// change no sum (s − 0·x is s for a finite x), so every solution is the same bits as over
-/// the full band ([`BandedLdlt::solve_in_place`], which takes every term). Only a sum still zero when those
-/// terms come (they come first: the farthest term is subtracted first) could change, in its
-/// sign (−0 − (−0) is +0); such a row takes them.
+/// the full band ([`BandedLdlt::solve_in_place`], which takes every term). Only a sum still
+/// zero when those terms come (they come first: the farthest term is subtracted first) could
+/// change, in its sign (−0 − (−0) is +0); such a row takes them.
 #[derive(Debug, Clone)]
 pub struct BandedLdlt {
     pub(crate) n: usize,
