@@ -170,9 +170,7 @@ impl SymBanded {
             }
         }
         let dinv = d.iter().map(|v| 1.0 / v).collect();
-        let fwd = segments(&reach_of(&l, w), b.min(n)..n);
-        let back = segments(&reach_of(&lt, w), 0..n.saturating_sub(b));
-        Ok(BandedLdlt { n, b, l, lt, dinv, fwd, back })
+        Ok(BandedLdlt { n, b, l, lt, dinv })
     }
 }
 
@@ -242,17 +240,6 @@ impl SparseRows {
 }
 
 /// The LDLᵀ factor of a [`SymBanded`] matrix.
-///
-/// A row of L is zero left of the matrix's own first entry in that row (its envelope: the
-/// factorisation fills in only within it), and on a track most rows reach far less than the
-/// band: the report track's half-bandwidth is 9, set by the rows at its panel joints, while
-/// 97 % of its rows reach 4 or 5 columns left of the diagonal. The lane kernels'
-/// substitution ([`BandedLdlt::solve_lanes`]) walks the rows in segments of one reach
-/// (`Segment`) and leaves out the terms of the entries beyond: exact zeros, whose products
-/// change no sum (s − 0·x is s for a finite x), so every solution is the same bits as over
-/// the full band ([`BandedLdlt::solve_in_place`], which takes every term). Only a sum still
-/// zero when those terms come (they come first: the farthest term is subtracted first) could
-/// change, in its sign (−0 − (−0) is +0); such a row takes them.
 #[derive(Debug, Clone)]
 pub struct BandedLdlt {
     pub(crate) n: usize,
@@ -260,53 +247,6 @@ pub struct BandedLdlt {
     pub(crate) l: Vec<f64>,
     pub(crate) lt: Vec<f64>,
     pub(crate) dinv: Vec<f64>,
-    /// The forward pass's interior rows b..n, ascending.
-    pub(crate) fwd: Vec<Segment>,
-    /// The backward pass's interior rows 0..n−b, ascending (walked backwards).
-    pub(crate) back: Vec<Segment>,
-}
-
-/// The longest reach the lane kernels' segments are compiled for; a wider band takes the full
-/// band's passes.
-pub(crate) const MAX_FIXED_REACH: usize = 16;
-
-/// Rows `start..end` of a substitution pass, none of whose rows (of L in the forward pass, of
-/// Lᵀ in the backward) has a nonzero entry farther than `reach` columns from the diagonal.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub(crate) struct Segment {
-    pub(crate) start: usize,
-    pub(crate) end: usize,
-    pub(crate) reach: usize,
-}
-
-/// Per row of a band stored `w` entries a row (entry k at `k`, k = 1..w−1 off the diagonal):
-/// the largest k whose entry is not zero, 0 for none.
-fn reach_of(band: &[f64], w: usize) -> Vec<usize> {
-    band.chunks_exact(w).map(|row| (1..w).rev().find(|&k| row[k] != 0.0).unwrap_or(0)).collect()
-}
-
-/// The rows `rows` of a pass cut into [`Segment`]s: a row belongs to the common class if its
-/// reach is at most that of nine rows in ten, else to the far class; a segment is a maximal
-/// run of rows of one class, with the largest reach among them. A track's far rows (at its
-/// panel joints) come a few together between long runs of common rows, so the segments are
-/// few and long (the report track's forward pass: 16 segments of reach 5 over 2171 rows, 16 of
-/// reach 7 over 32).
-fn segments(reach: &[usize], rows: std::ops::Range<usize>) -> Vec<Segment> {
-    let mut sorted: Vec<usize> = reach[rows.clone()].to_vec();
-    sorted.sort_unstable();
-    let Some(&common) = sorted.get(sorted.len() * 9 / 10) else { return Vec::new() };
-    let mut out: Vec<Segment> = Vec::new();
-    for i in rows {
-        let far = reach[i] > common;
-        match out.last_mut() {
-            Some(seg) if (seg.reach > common) == far => {
-                seg.end = i + 1;
-                seg.reach = seg.reach.max(reach[i]);
-            }
-            _ => out.push(Segment { start: i, end: i + 1, reach: if far { reach[i] } else { common } }),
-        }
-    }
-    out
 }
 
 /// A vector that is zero outside `start .. start + values.len()`.
@@ -545,64 +485,6 @@ mod tests {
 
     fn dense(a: &SymBanded) -> Mat<f64> {
         Mat::from_fn(a.n(), a.n(), |i, j| a.get(i, j))
-    }
-
-    /// A band whose rows reach unevenly far left of the diagonal, as a track's do: most rows
-    /// half the band, a few all of it (a panel joint), some none (a DOF coupled only to the
-    /// DOFs after it).
-    fn envelope_matrix(n: usize, b: usize) -> SymBanded {
-        let mut a = SymBanded::zeros(n, b);
-        for i in 0..n {
-            let reach = if i % 23 < 2 {
-                b
-            } else if i % 5 == 0 {
-                0
-            } else {
-                b.div_ceil(2)
-            };
-            a.add(i, i, 10.0 + (i % 3) as f64);
-            for k in 1..=reach.min(i) {
-                a.add(i, i - k, -1.0 / (1.0 + k as f64) + 0.1 * ((i * 7 + k) % 5) as f64 / 5.0);
-            }
-        }
-        a
-    }
-
-    /// What the lane kernels' segments rely on: the factor is zero beyond each row's envelope
-    /// (no fill-in outside it), in L's rows and in Lᵀ's, and the segments cover the interior
-    /// rows of each pass in order with a reach no row of theirs exceeds; on a band of uneven
-    /// reach they are several, some shorter than the band. That the segments' substitution
-    /// gives the full band's bits is `lanes::tests::lane_solve_skips_the_zeros_as_the_scalar_solve`.
-    #[test]
-    fn the_factor_keeps_the_envelope_and_the_segments_cover_the_rows() {
-        for b in 1..=16 {
-            for n in [b + 1, 3 * b + 5, 200] {
-                let a = envelope_matrix(n, b);
-                let f = a.ldlt().expect("SPD");
-                let w = b + 1;
-                let first = |i: usize| (i.saturating_sub(b)..=i).find(|&j| a.get(i, j) != 0.0).unwrap();
-                for i in 0..n {
-                    for k in (i - first(i) + 1)..=b.min(i) {
-                        assert_eq!(f.l[i * w + k], 0.0, "b={b} n={n}: L[{i}][{}] outside the envelope", i - k);
-                    }
-                }
-                for (pass, segs, band, rows) in
-                    [("forward", &f.fwd, &f.l, b..n), ("backward", &f.back, &f.lt, 0..n - b)]
-                {
-                    let reach = reach_of(band, w);
-                    let mut next = rows.start;
-                    for s in segs.iter() {
-                        assert_eq!(s.start, next, "b={b} n={n} {pass}: {segs:?}");
-                        assert!((s.start..s.end).all(|i| reach[i] <= s.reach), "b={b} n={n} {pass}: {s:?}");
-                        next = s.end;
-                    }
-                    assert_eq!(next, rows.end, "b={b} n={n} {pass}: {segs:?}");
-                    if n == 200 && b >= 3 {
-                        assert!(segs.len() > 1 && segs.iter().any(|s| s.reach < b), "b={b} {pass}: {segs:?}");
-                    }
-                }
-            }
-        }
     }
 
     #[test]

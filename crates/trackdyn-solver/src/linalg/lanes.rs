@@ -22,7 +22,7 @@
 //! automatic time step is rounded onto a grid so that nearby runs do
 //! ([`crate::model::time_step::grid_time_step`]).
 
-use crate::linalg::banded::{BandedLdlt, MAX_FIXED_REACH, RowClass, Segment, SparseRows};
+use crate::linalg::banded::{BandedLdlt, RowClass, SparseRows};
 use pulp::{Simd, WithSimd};
 
 /// An instruction-set level of the lane kernels.
@@ -518,22 +518,6 @@ fn class_any<S: Simd>(simd: S, c: &RowClass, x: &[S::f64s], y: &mut [S::f64s], n
     }
 }
 
-/// `$k.$pass::<K, K + 1, NC>($v, $seg, &mut $y)` with the segment's reach K (0 to
-/// [`MAX_FIXED_REACH`]) and the chunks per row NC (1 or 2) as consts.
-macro_rules! segment_pass {
-    ($k:expr, $seg:expr, $v:expr, $y:expr, $pass:ident) => {
-        segment_pass!(@arms $k, $seg, $v, $y, $pass; 0 1, 1 2, 2 3, 3 4, 4 5, 5 6, 6 7, 7 8, 8 9,
-            9 10, 10 11, 11 12, 12 13, 13 14, 14 15, 15 16, 16 17)
-    };
-    (@arms $k:expr, $seg:expr, $v:expr, $y:expr, $pass:ident; $($kk:literal $ww:literal),*) => {
-        match ($seg.reach, $k.nc) {
-            $(($kk, 1) => $k.$pass::<$kk, $ww, 1>($v, $seg, &mut $y),)*
-            $(($kk, 2) => $k.$pass::<$kk, $ww, 2>($v, $seg, &mut $y),)*
-            (r, nc) => unreachable!("a segment of reach {r} over {nc} chunks a row"),
-        }
-    };
-}
-
 struct LaneSolve<'a> {
     f: &'a BandedLdlt,
     data: &'a mut [f64],
@@ -550,41 +534,26 @@ impl WithSimd for LaneSolve<'_> {
         let (v, _) = S::as_mut_simd_f64s(data);
         let (n, b) = (f.n, f.b);
         k.forward_short_rows(v, b.min(n));
-        if n <= b {
-            k.back_short_rows(v, 0);
-        } else if b <= MAX_FIXED_REACH && k.nc <= 2 {
-            // The interior rows segment by segment ([`Segment`]), each with its reach and the
-            // chunks per row known at compile time; the two entries computed last carried from
-            // segment to segment.
-            let zero = k.simd.splat_f64s(0.0);
-            let mut y = [[zero; 2]; 2];
-            for c in 0..k.nc {
-                y[0][c] = if b >= 2 { v[(b - 2) * k.nc + c] } else { zero };
-                y[1][c] = v[(b - 1) * k.nc + c];
-            }
-            for seg in &f.fwd {
-                segment_pass!(k, seg, v, y, forward_segment);
-            }
-            let tail = n - b;
-            k.back_short_rows(v, tail);
-            y = [[zero; 2]; 2];
-            for c in 0..k.nc {
-                y[0][c] = if b >= 2 { v[(tail + 1) * k.nc + c] } else { zero };
-                y[1][c] = v[tail * k.nc + c];
-            }
-            for seg in f.back.iter().rev() {
-                segment_pass!(k, seg, v, y, backward_segment);
-            }
+        macro_rules! fixed {
+            ($($bb:literal),*) => {
+                match (b, k.nc) {
+                    $(($bb, 1) => k.interior_fixed::<$bb, { $bb + 1 }, 1>(v),)*
+                    $(($bb, 2) => k.interior_fixed::<$bb, { $bb + 1 }, 2>(v),)*
+                    _ => k.interior_any(v),
+                }
+            };
+        }
+        if n > b {
+            fixed!(1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16);
         } else {
-            k.interior_any(v);
+            k.back_short_rows(v, 0);
         }
     }
 }
 
 /// The substitution passes of [`BandedLdlt::solve_in_place`] on lane vectors: row i, chunk c
-/// of a block is `v[i·nc + c]`. Each function gives its scalar counterpart's bits in banded.rs:
-/// the same operations in the same order, but for the zeros' terms the segments leave out
-/// ([`BandedLdlt`]).
+/// of a block is `v[i·nc + c]`. Each function mirrors its scalar counterpart in banded.rs
+/// operation by operation.
 struct Kernel<'a, S: Simd> {
     simd: S,
     f: &'a BandedLdlt,
@@ -596,13 +565,6 @@ impl<S: Simd> Kernel<'_, S> {
     #[inline(always)]
     fn sub_prod(&self, s: S::f64s, a: S::f64s, y: S::f64s) -> S::f64s {
         self.simd.sub_f64s(s, self.simd.mul_f64s(a, y))
-    }
-
-    /// Whether a lane of `s` is zero (of either sign).
-    #[inline(always)]
-    fn has_zero(&self, s: S::f64s) -> bool {
-        let simd = self.simd;
-        simd.first_true_m64s(simd.equal_f64s(s, simd.splat_f64s(0.0))) < S::F64_LANES
     }
 
     /// The first `rows` forward rows, whose bands are cut short by the start of the matrix.
@@ -638,104 +600,61 @@ impl<S: Simd> Kernel<'_, S> {
         }
     }
 
-    /// The forward rows of `seg` with its reach K, the row's width K + 1 and the chunks per row
-    /// NC known at compile time, as the scalar `interior_solve` row by row: the terms beyond K
-    /// (zeros) left out, the others farthest first; `y` carries rows i−2 and i−1 in registers.
+    /// The interior forward rows and the backward pass of `interior_solve` with the bandwidth
+    /// and the number of chunks per row known at compile time: the rows a step reads are one
+    /// fixed-size window (no bounds checks), and the two entries just computed stay in
+    /// registers, as in banded.rs.
     #[inline(always)]
-    fn forward_segment<const K: usize, const W: usize, const NC: usize>(
-        &self,
-        v: &mut [S::f64s],
-        seg: &Segment,
-        y: &mut [[S::f64s; 2]; 2],
-    ) {
+    fn interior_fixed<const B: usize, const W: usize, const NC: usize>(&self, v: &mut [S::f64s]) {
         let (simd, f) = (self.simd, self.f);
-        let w = f.b + 1;
+        let n = f.n;
+        let zero = simd.splat_f64s(0.0);
         let (rows, _) = v.as_chunks_mut::<NC>();
-        let mut y2: [S::f64s; NC] = std::array::from_fn(|c| y[0][c]);
-        let mut y1: [S::f64s; NC] = std::array::from_fn(|c| y[1][c]);
-        for i in seg.start..seg.end {
-            let l: &[f64; W] = f.l[i * w..i * w + W].try_into().expect("row width");
+        let (mut y2, mut y1) = (if B >= 2 { rows[B - 2] } else { [zero; NC] }, rows[B - 1]);
+        for i in B..n {
+            let l: &[f64; W] = f.l[i * W..(i + 1) * W].try_into().expect("row width");
             let a: [S::f64s; W] = std::array::from_fn(|k| simd.splat_f64s(l[k]));
-            let mut first = rows[i];
-            for (c, s) in first.iter_mut().enumerate() {
-                if self.has_zero(*s) {
-                    // The zeros' terms come first; they change no sum but a zero's sign.
-                    for k in (K + 1..=f.b).rev() {
-                        *s = self.sub_prod(*s, simd.splat_f64s(f.l[i * w + k]), rows[i - k][c]);
-                    }
-                }
-            }
-            let win: &mut [[S::f64s; NC]; W] = (&mut rows[i - K..=i]).try_into().expect("window");
+            let win: &mut [[S::f64s; NC]; W] = (&mut rows[i - B..=i]).try_into().expect("window");
             for c in 0..NC {
-                let mut s = first[c];
+                let mut s = win[B][c];
                 for k in (3..W).rev() {
-                    s = self.sub_prod(s, a[k], win[K - k][c]);
+                    s = self.sub_prod(s, a[k], win[B - k][c]);
                 }
-                if K >= 2 {
+                if B >= 2 {
                     s = self.sub_prod(s, a[2], y2[c]);
                 }
-                if K >= 1 {
-                    s = self.sub_prod(s, a[1], y1[c]);
-                }
-                win[K][c] = s;
+                s = self.sub_prod(s, a[1], y1[c]);
+                win[B][c] = s;
                 (y2[c], y1[c]) = (y1[c], s);
             }
         }
-        for c in 0..NC {
-            (y[0][c], y[1][c]) = (y2[c], y1[c]);
-        }
-    }
-
-    /// The backward rows of `seg`, last first, as [`Kernel::forward_segment`]; `y` carries rows
-    /// i+2 and i+1.
-    #[inline(always)]
-    fn backward_segment<const K: usize, const W: usize, const NC: usize>(
-        &self,
-        v: &mut [S::f64s],
-        seg: &Segment,
-        y: &mut [[S::f64s; 2]; 2],
-    ) {
-        let (simd, f) = (self.simd, self.f);
-        let w = f.b + 1;
+        let tail = n - B;
+        self.back_short_rows(v, tail);
         let (rows, _) = v.as_chunks_mut::<NC>();
-        let mut y2: [S::f64s; NC] = std::array::from_fn(|c| y[0][c]);
-        let mut y1: [S::f64s; NC] = std::array::from_fn(|c| y[1][c]);
-        for i in (seg.start..seg.end).rev() {
-            let l: &[f64; W] = f.lt[i * w..i * w + W].try_into().expect("row width");
+        let (mut y2, mut y1) = (if B >= 2 { rows[tail + 1] } else { [zero; NC] }, rows[tail]);
+        for i in (0..tail).rev() {
+            let l: &[f64; W] = f.lt[i * W..(i + 1) * W].try_into().expect("row width");
             let a: [S::f64s; W] = std::array::from_fn(|k| simd.splat_f64s(l[k]));
             let d = simd.splat_f64s(f.dinv[i]);
-            let mut first: [S::f64s; NC] = std::array::from_fn(|c| simd.mul_f64s(rows[i][c], d));
-            for (c, s) in first.iter_mut().enumerate() {
-                if self.has_zero(*s) {
-                    for k in (K + 1..=f.b).rev() {
-                        *s = self.sub_prod(*s, simd.splat_f64s(f.lt[i * w + k]), rows[i + k][c]);
-                    }
-                }
-            }
             let win: &mut [[S::f64s; NC]; W] = (&mut rows[i..i + W]).try_into().expect("window");
             for c in 0..NC {
-                let mut s = first[c];
+                let mut s = simd.mul_f64s(win[0][c], d);
                 for k in (3..W).rev() {
                     s = self.sub_prod(s, a[k], win[k][c]);
                 }
-                if K >= 2 {
+                if B >= 2 {
                     s = self.sub_prod(s, a[2], y2[c]);
                 }
-                if K >= 1 {
-                    s = self.sub_prod(s, a[1], y1[c]);
-                }
+                s = self.sub_prod(s, a[1], y1[c]);
                 win[0][c] = s;
                 (y2[c], y1[c]) = (y1[c], s);
             }
         }
-        for c in 0..NC {
-            (y[0][c], y[1][c]) = (y2[c], y1[c]);
-        }
     }
 
-    /// The interior rows for the shapes not compiled in the segments' passes (a bandwidth
-    /// above 16, or more than two vectors per row), as `interior_solve_any`: the same
-    /// operations in the same order over the full band, read from memory.
+    /// The interior rows for the shapes not compiled in [`Kernel::interior_fixed`] (a
+    /// bandwidth above 16, or more than two vectors per row), as `interior_solve_any`: the
+    /// same operations in the same order, read from memory.
     #[inline(always)]
     fn interior_any(&self, v: &mut [S::f64s]) {
         let (simd, f, nc) = (self.simd, self.f, self.nc);

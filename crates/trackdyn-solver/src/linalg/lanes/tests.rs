@@ -100,53 +100,6 @@ fn lane_solve_is_bitwise_the_scalar_solve() {
     }
 }
 
-/// On a band whose rows reach unevenly far (a track's envelope: most rows half the band, a
-/// few all of it, some none), where the substitutions leave out the zeros' terms row by row
-/// (scalar) and segment by segment (lanes), every lane is still bitwise the scalar solve, at
-/// every level, for right-hand sides with zeros of both signs (where leaving a term out could
-/// change a zero's sign) as well as random ones.
-#[test]
-fn lane_solve_skips_the_zeros_as_the_scalar_solve() {
-    let mut rng = Rng(crate::rng::SplitMix64::new(3));
-    let levels = SimdLevel::available();
-    for b in [2, 5, 9, 16] {
-        let n = 150;
-        let full = random_spd(&mut rng, n, b);
-        let mut a = SymBanded::zeros(n, b);
-        for i in 0..n {
-            let reach = if i % 23 < 2 {
-                b
-            } else if i % 5 == 0 {
-                0
-            } else {
-                b.div_ceil(2)
-            };
-            for j in i.saturating_sub(reach)..=i {
-                a.add(i, j, full.get(i, j));
-            }
-        }
-        let f = a.ldlt().expect("SPD: a principal part of the envelope keeps the diagonal dominance");
-        for lanes in [1, 3, 8] {
-            let rhs: Vec<Vec<f64>> = (0..lanes)
-                .map(|l| match l % 3 {
-                    0 => random_vector(&mut rng, n),
-                    1 => (0..n).map(|i| [0.0, -0.0, -1.5][(i + l) % 3]).collect(),
-                    _ => vec![-0.0; n],
-                })
-                .collect();
-            for &level in &levels {
-                let mut x = block(n, &rhs, level);
-                f.solve_lanes(&mut x);
-                for (l, r) in rhs.iter().enumerate() {
-                    let mut want = r.clone();
-                    f.solve_in_place(&mut want);
-                    assert_bitwise(&x.lane(l), &want, &format!("{level:?} b={b} lanes={lanes} lane {l}"));
-                }
-            }
-        }
-    }
-}
-
 /// The lane solve agrees with faer's dense LU solve. The test matrices have condition numbers
 /// below 16·(4b + 2) ≈ 1100 for b = 17 (see `random_spd`), so two backward-stable solves
 /// agree to about cond·n·ε ≈ 3e-11 in the worst case and to ~1e-14 in practice; 1e-12 of the
