@@ -3,6 +3,8 @@
 //! Every drawing call goes to [`BitMapBackend`] unchanged but text, whose glyphs plotters'
 //! `ab_glyph` renderer draws from the pen position without their side bearings and from a
 //! top edge rounded toward zero (a period a pixel high and against the digit before it).
+//! Paths, circles and polygons, which the bitmap does not draw itself either, keep plotters'
+//! defaults, drawn through the delegated lines and pixels as the bitmap's own would be.
 //! Text is laid out and anchored exactly as plotters does it (its layout box, anchor and
 //! rotation), so labels stay where the figure's layout puts them; only the glyphs within a
 //! label move, by at most their bearing.
@@ -55,32 +57,6 @@ impl DrawingBackend for Bitmap<'_> {
         fill: bool,
     ) -> Drawn<Self::ErrorType> {
         self.0.draw_rect(upper_left, bottom_right, style, fill)
-    }
-
-    fn draw_path<S: BackendStyle, I: IntoIterator<Item = BackendCoord>>(
-        &mut self,
-        path: I,
-        style: &S,
-    ) -> Drawn<Self::ErrorType> {
-        self.0.draw_path(path, style)
-    }
-
-    fn draw_circle<S: BackendStyle>(
-        &mut self,
-        center: BackendCoord,
-        radius: u32,
-        style: &S,
-        fill: bool,
-    ) -> Drawn<Self::ErrorType> {
-        self.0.draw_circle(center, radius, style, fill)
-    }
-
-    fn fill_polygon<S: BackendStyle, I: IntoIterator<Item = BackendCoord>>(
-        &mut self,
-        vert: I,
-        style: &S,
-    ) -> Drawn<Self::ErrorType> {
-        self.0.fill_polygon(vert, style)
     }
 
     fn blit_bitmap(&mut self, pos: BackendCoord, size: (u32, u32), src: &[u8]) -> Drawn<Self::ErrorType> {
