@@ -15,7 +15,6 @@ use std::io::IsTerminal;
 use std::time::{Duration, Instant};
 
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
-use trackdyn_study::estimate::Forecast;
 use trackdyn_study::tally::Tally;
 use trackdyn_study::{Batch, Progress};
 
@@ -84,16 +83,15 @@ pub fn batch_label(label: &str, batch: &Batch) -> String {
 impl Reporter {
     /// A bar or lines, by whether stderr is a terminal; nothing when `quiet`.
     pub fn new(label: &str, quiet: bool) -> Reporter {
-        let empty = Batch { total: 0, done: 0, round: 0, steps: &[], forecast: &Forecast::NONE };
         if quiet {
             Reporter::Quiet
         } else if draws_bar(std::io::stderr().is_terminal(), std::env::var("TERM").ok().as_deref()) {
             let bar = ProgressBar::with_draw_target(Some(0), ProgressDrawTarget::stderr());
             let style = ProgressStyle::with_template(TEMPLATE).unwrap_or_else(|_| ProgressStyle::default_bar());
             bar.set_style(style);
-            Reporter::Bar { bar, label: label.to_string(), count: Tally::new(&empty), draws: true }
+            Reporter::Bar { bar, label: label.to_string(), count: Tally::idle(), draws: true }
         } else {
-            Reporter::Lines { label: label.to_string(), count: Tally::new(&empty), last: Instant::now() }
+            Reporter::Lines { label: label.to_string(), count: Tally::idle(), last: Instant::now() }
         }
     }
 }
@@ -177,6 +175,7 @@ fn draws_bar(is_terminal: bool, term: Option<&str>) -> bool {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use trackdyn_study::estimate::Forecast;
 
     #[test]
     fn plain_lines_where_no_bar_would_show() {

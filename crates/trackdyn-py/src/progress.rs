@@ -7,7 +7,7 @@
 use std::time::{Duration, Instant};
 
 use pyo3::prelude::*;
-use trackdyn_study::estimate::{Forecast, duration};
+use trackdyn_study::estimate::duration;
 use trackdyn_study::tally::Tally;
 use trackdyn_study::{Batch, Progress};
 
@@ -17,8 +17,6 @@ const INTERVAL: Duration = Duration::from_millis(250);
 /// The progress line of one batch.
 pub struct Line {
     label: String,
-    /// Runs in the batch, those done before it among them.
-    total: usize,
     count: Tally,
     last: Option<Instant>,
 }
@@ -26,8 +24,7 @@ pub struct Line {
 impl Line {
     /// A line headed `label`.
     pub fn new(label: &str) -> Line {
-        let empty = Batch { total: 0, done: 0, round: 0, steps: &[], forecast: &Forecast::NONE };
-        Line { label: label.to_string(), total: 0, count: Tally::new(&empty), last: None }
+        Line { label: label.to_string(), count: Tally::idle(), last: None }
     }
 
     /// E.g. `fig67: 12/29 runs (0 already done), 0 failed, 42 % of the time steps, about 15 s
@@ -42,7 +39,7 @@ impl Line {
             "\r{}: {}/{} runs ({} already done), {} failed, {:.0} % of the time steps{left}{end}",
             self.label,
             c.done + c.resumed,
-            self.total,
+            c.runs + c.resumed,
             c.resumed,
             c.failed,
             100.0 * c.share()
@@ -65,7 +62,6 @@ impl Line {
 
 impl Progress for Line {
     fn start(&mut self, batch: &Batch) {
-        self.total = batch.total;
         self.count = Tally::new(batch);
         if batch.round > 0 {
             self.label = format!("refine round {}", batch.round);

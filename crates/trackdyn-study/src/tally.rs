@@ -54,6 +54,11 @@ impl Tally {
         }
     }
 
+    /// The counts before any batch: nothing to run.
+    pub fn idle() -> Tally {
+        Tally::new(&Batch { total: 0, done: 0, round: 0, steps: &[], forecast: &Forecast::NONE })
+    }
+
     /// One more run finished, a run of `steps` time steps.
     pub fn advance(&mut self, ok: bool, steps: u64) {
         self.done += 1;
