@@ -244,10 +244,16 @@ impl Forecast {
     /// No forecast (an ETA falls back on the rate of the time steps so far).
     pub const NONE: Forecast = Forecast { points: Vec::new() };
 
-    /// The forecast of the runs a runner is about to run, as [`estimate`] plays them out.
-    pub(crate) fn of_entries(entries: &[Entry], width: usize, threads: usize, cost: &CostModel) -> Forecast {
-        let keyed: Vec<_> = entries.iter().map(|e| (e.cost, e.key)).collect();
-        play_out(entries, &keyed, width.max(1), threads.max(1), cost).forecast
+    /// The forecast of the runs a runner is about to run (`keyed`: their costs and operator
+    /// keys, as it queues them), as [`estimate`] plays them out.
+    pub(crate) fn of_entries(
+        entries: &[Entry],
+        keyed: &[(f64, Option<OperatorKey>)],
+        width: usize,
+        threads: usize,
+        cost: &CostModel,
+    ) -> Forecast {
+        play_out(entries, keyed, width.max(1), threads.max(1), cost).forecast
     }
 
     /// The curve of the moves `spans` of a schedule's workers (start \[s\], end \[s\],
@@ -546,7 +552,8 @@ mod tests {
         let (s0, s1) = (entries[0].steps as f64, entries[1].steps as f64);
         let dof = entries[0].cost / s0;
         assert!(s0 > s1 && s1 > 0.0, "{s0} {s1}");
-        let f = Forecast::of_entries(&entries, 8, 1, &cost);
+        let keyed: Vec<_> = entries.iter().map(|e| (e.cost, e.key)).collect();
+        let f = Forecast::of_entries(&entries, &keyed, 8, 1, &cost);
         let first = s1 * 2.0 * dof * c[1];
         let end = first + (s0 - s1) * dof * c[0];
         let close = |a: f64, b: f64| (a / b - 1.0).abs() < 1e-9;

@@ -263,7 +263,6 @@ fn work(
     (tx, taken): (mpsc::Sender<Finished>, &AtomicU64),
 ) {
     let queues = Queues::new(&entries);
-    drop(entries);
     pool.broadcast(|_| {
         let tx = tx.clone();
         while !halt() {
@@ -439,12 +438,12 @@ pub fn run_study(
     let entries: Vec<Entry> = pool.install(|| pending.par_iter().map(|&i| plan_entry(&study.runs[i])).collect());
     let steps: Vec<u64> = entries.iter().map(|e| e.steps).collect();
     let round = pending.iter().map(|&i| study.runs[i].round).max().unwrap_or(0);
-    let forecast = Forecast::of_entries(&entries, opts.lane_width(), pool.current_num_threads(), &COST);
+    let keyed: Vec<(f64, Option<OperatorKey>)> = entries.iter().map(|e| (e.cost, e.key)).collect();
+    let forecast = Forecast::of_entries(&entries, &keyed, opts.lane_width(), pool.current_num_threads(), &COST);
     progress.start(&Batch { total: selected.len(), done: skipped, round, steps: &steps, forecast: &forecast });
     let taken = AtomicU64::new(0);
     let steps_of = pending.iter().copied().zip(steps.iter().copied()).collect();
     let mut tracker = Tracker { progress, steps: steps_of, taken: &taken };
-    let entries: Vec<(f64, Option<OperatorKey>)> = entries.into_iter().map(|e| (e.cost, e.key)).collect();
     let abort = AtomicBool::new(false);
     let (tx, rx) = mpsc::channel::<Finished>();
     let halt = || abort.load(Ordering::Relaxed) || opts.stop.as_ref().is_some_and(|s| s.load(Ordering::Relaxed));
@@ -452,7 +451,7 @@ pub fn run_study(
         let (pending, abort, pool, halt) = (&pending, &abort, &pool, &halt);
         let pool_opts = PoolOptions { width: opts.lane_width(), history: false, simd: opts.simd, watch: study.watch() };
         let taken = &taken;
-        scope.spawn(move || work(study, (pending, entries), pool_opts, pool, halt, (tx, taken)));
+        scope.spawn(move || work(study, (pending, keyed), pool_opts, pool, halt, (tx, taken)));
         collect(study, &out, &mut store, opts, &mut tracker, abort, rx)
     });
     tracker.progress.finish();
