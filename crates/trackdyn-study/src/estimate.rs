@@ -539,10 +539,11 @@ mod tests {
 
     /// Two runs of one operator (20 and 40 m/s, so S0 ≈ 2·S1 steps) on one thread, without
     /// set-up costs: one pool steps both lanes until the shorter ends, at 2·dof·c₂ s a step,
-    /// then the longer alone at dof·c₁ s a step, three times slower per run-step. The forecast's ETA where the pool has
-    /// taken the 2·S1 run-steps of its first phase is the second phase's time, scaled by the
-    /// batch's pace against the schedule (here twice as slow); a rate of run-steps would
-    /// promise the rest at the first phase's pace.
+    /// then the longer alone at dof·c₁ s a step, three times slower per run-step. The curve
+    /// reaches 2·S1 run-steps at the first phase's end and S0 + S1 at the second's; halfway
+    /// through the first phase the forecast's ETA is the schedule's time left, scaled by the
+    /// batch's pace against it (here twice as slow), where a rate of run-steps would promise
+    /// the rest at the first phase's pace.
     #[test]
     fn the_forecast_foresees_a_run_ending_alone() {
         let s = study(&[20.0, 40.0]);
